@@ -1,0 +1,154 @@
+//! The observer of the pipeline (DESIGN §1, §5): every stage reports the plain data it produced
+//! to a [`Recorder`], so the viewer and the `.rrd` recordings show exactly the values the planner
+//! used. All methods default to doing nothing, and `()` is the no-op recorder.
+//!
+//! No recording format appears here; the Rerun sink lives in [`crate::recording`] (feature
+//! `rerun`), the viewer has its own.
+
+use crate::boundary::BoundaryCloud;
+use crate::etplanning::Attempt;
+use crate::hull::RoundedConvex;
+use crate::input::Shape;
+use crate::kernel::Vec2;
+use crate::pivots::Pivots;
+use crate::plan::{Convexified, PlanGeometry};
+use crate::search::ga::GenerationReport;
+
+/// Pipeline stages, in order; the `stage` timeline of the recordings counts them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    /// Boundary cloud and normals.
+    Boundary,
+    /// Pivots at equal arc length.
+    Pivots,
+    /// Simplification, hull and the convexity test.
+    Convexify,
+    /// Difference body and CC regions.
+    Cspace,
+    /// Search over finger sets (Algorithm 1's attempts, GA generations).
+    Search,
+    /// The chosen plan.
+    Plan,
+    /// Verification of the cage.
+    Verify,
+    /// Physics replay.
+    Replay,
+}
+
+impl Stage {
+    /// All stages in pipeline order.
+    pub const ALL: [Stage; 8] = [
+        Stage::Boundary,
+        Stage::Pivots,
+        Stage::Convexify,
+        Stage::Cspace,
+        Stage::Search,
+        Stage::Plan,
+        Stage::Verify,
+        Stage::Replay,
+    ];
+
+    /// Position on the `stage` timeline.
+    pub fn index(self) -> i64 {
+        self as i64
+    }
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Boundary => "boundary",
+            Stage::Pivots => "pivots",
+            Stage::Convexify => "convexify",
+            Stage::Cspace => "cspace",
+            Stage::Search => "search",
+            Stage::Plan => "plan",
+            Stage::Verify => "verify",
+            Stage::Replay => "replay",
+        }
+    }
+}
+
+/// One frame of a physics replay (world coordinates).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplayFrame {
+    /// Simulated time, seconds.
+    pub time: f64,
+    /// The object's outer outline at this instant.
+    pub object: Vec<Vec2>,
+    /// Finger centres.
+    pub fingers: Vec<Vec2>,
+    /// Finger radius.
+    pub finger_radius: f64,
+}
+
+/// Receives what each stage produced.
+pub trait Recorder {
+    /// The validated shape and its boundary cloud.
+    fn boundary(&mut self, _shape: &Shape, _cloud: &BoundaryCloud) {}
+    /// The planning hull (after simplification) and the convexity verdict.
+    fn convexify(&mut self, _convexified: &Convexified) {}
+    /// The pivots.
+    fn pivots(&mut self, _pivots: &Pivots) {}
+    /// The difference body the margins are measured in (grown by `2r`).
+    fn cspace(&mut self, _difference_body: &RoundedConvex) {}
+    /// One generation of a genetic search.
+    fn generation(&mut self, _report: &GenerationReport) {}
+    /// One attempt of Algorithm 1.
+    fn attempt(&mut self, _attempt: &Attempt) {}
+    /// The chosen plan with its CC regions and breaking segments, and a markdown summary.
+    fn plan(&mut self, _plan: &PlanGeometry, _summary_markdown: &str) {}
+    /// No cage was found (markdown explanation).
+    fn no_cage(&mut self, _summary_markdown: &str) {}
+    /// One replay frame.
+    fn replay_frame(&mut self, _frame: &ReplayFrame) {}
+    /// The replay's verdict.
+    fn replay_verdict(&mut self, _verdict: &str) {}
+}
+
+impl Recorder for () {}
+
+/// Sends every event to two recorders (e.g. a Rerun file and the viewer's collector).
+pub struct Tee<'a>(pub &'a mut dyn Recorder, pub &'a mut dyn Recorder);
+
+impl Recorder for Tee<'_> {
+    fn boundary(&mut self, s: &Shape, c: &BoundaryCloud) {
+        self.0.boundary(s, c);
+        self.1.boundary(s, c);
+    }
+    fn convexify(&mut self, c: &Convexified) {
+        self.0.convexify(c);
+        self.1.convexify(c);
+    }
+    fn pivots(&mut self, p: &Pivots) {
+        self.0.pivots(p);
+        self.1.pivots(p);
+    }
+    fn cspace(&mut self, d: &RoundedConvex) {
+        self.0.cspace(d);
+        self.1.cspace(d);
+    }
+    fn generation(&mut self, g: &GenerationReport) {
+        self.0.generation(g);
+        self.1.generation(g);
+    }
+    fn attempt(&mut self, a: &Attempt) {
+        self.0.attempt(a);
+        self.1.attempt(a);
+    }
+    fn plan(&mut self, p: &PlanGeometry, s: &str) {
+        self.0.plan(p, s);
+        self.1.plan(p, s);
+    }
+    fn no_cage(&mut self, s: &str) {
+        self.0.no_cage(s);
+        self.1.no_cage(s);
+    }
+    fn replay_frame(&mut self, f: &ReplayFrame) {
+        self.0.replay_frame(f);
+        self.1.replay_frame(f);
+    }
+    fn replay_verdict(&mut self, v: &str) {
+        self.0.replay_verdict(v);
+        self.1.replay_verdict(v);
+    }
+}

@@ -1,0 +1,158 @@
+//! The τ rule of Algorithm 1 (DESIGN §3): the threshold a finger set's margin must exceed.
+//!
+//! For every finger count `n`, `τ_n = max(α · gmax_n, τ_abs)`; a set is a candidate when
+//! `b > τ_n`. Two rules:
+//! - [`TauRule::Paper`], exact: the paper compares *squared* margins in pixels,
+//!   `τ_n² = max(0.25 · gmax_n², 20 · step_px)` with `step_px = L_px / 48`, `L_px` the boundary
+//!   cloud's length in pixels (its point count for a one-pixel-spaced cloud). Metric shapes need
+//!   a sensor resolution (pixels per unit).
+//! - [`TauRule::Relative`], the default, scale-free: `τ_n = max(α · gmax_n, f · P)` with `P` the
+//!   perimeter of the planning hull, so the same object gives the same plan in any unit.
+
+use serde::{Deserialize, Serialize};
+
+/// The paper's absolute threshold in squared pixels: `20 · L_px / 48`.
+pub fn paper_tau_abs_px2(boundary_length_px: f64) -> f64 {
+    20.0 * boundary_length_px / 48.0
+}
+
+/// Default sensor resolution assumed for the paper rule, by unit: a Kinect (`fx = 525 px`)
+/// seeing the object from 1 m gives 525 px/m.
+pub fn default_px_per_unit(units: &str) -> Option<f64> {
+    match units {
+        "px" => Some(1.0),
+        "m" => Some(525.0),
+        "cm" => Some(5.25),
+        "mm" => Some(0.525),
+        _ => None,
+    }
+}
+
+/// How τ is computed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "rule", rename_all = "snake_case")]
+pub enum TauRule {
+    /// Scale-free default: `τ = max(alpha · gmax, min_fraction · hull perimeter)`.
+    Relative {
+        /// Fraction of the attempt's best margin a candidate must exceed (default 0.5, the
+        /// paper's 0.25 on squared margins).
+        alpha: f64,
+        /// Smallest acceptable margin as a fraction of the hull perimeter (default 0.025, about
+        /// the paper's `√(20 · L/48)` pixels for its Table 1 objects of 300–1100 px).
+        min_fraction: f64,
+    },
+    /// The paper's preset, exactly (squared pixel margins).
+    Paper {
+        /// Sensor resolution; `None` takes [`default_px_per_unit`] of the shape's units.
+        px_per_unit: Option<f64>,
+    },
+}
+
+impl Default for TauRule {
+    fn default() -> Self {
+        TauRule::Relative { alpha: 0.5, min_fraction: 0.025 }
+    }
+}
+
+/// What the rule needs to know about the object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TauContext {
+    /// Length of the boundary cloud, in shape units.
+    pub boundary_length: f64,
+    /// Perimeter of the planning hull, in shape units.
+    pub hull_perimeter: f64,
+    /// The shape's units.
+    pub units: String,
+}
+
+/// The threshold of one attempt.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Threshold {
+    /// `τ_n` as a distance in shape units.
+    pub tau: f64,
+    /// The absolute part `τ_abs` as a distance in shape units.
+    pub tau_abs: f64,
+    /// For the paper rule: `τ_n²` in px².
+    pub tau_px2: Option<f64>,
+}
+
+/// Why a τ rule cannot be applied.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TauError {
+    /// The paper rule needs pixels per unit and the units say nothing about it.
+    #[error("the paper τ rule needs a sensor resolution for shapes in `{0}`: pass --px-per-unit")]
+    NeedsResolution(String),
+    /// A parameter is out of range.
+    #[error("bad τ parameter: {0}")]
+    Bad(String),
+}
+
+impl TauRule {
+    /// Resolution in px per unit the paper rule uses for `units` (`None` for the default rule).
+    pub fn px_per_unit(&self, units: &str) -> Result<Option<f64>, TauError> {
+        match self {
+            TauRule::Relative { .. } => Ok(None),
+            TauRule::Paper { px_per_unit: Some(p) } if p.is_finite() && *p > 0.0 => Ok(Some(*p)),
+            TauRule::Paper { px_per_unit: Some(p) } => Err(TauError::Bad(format!("px per unit {p}"))),
+            TauRule::Paper { px_per_unit: None } => default_px_per_unit(units)
+                .map(Some)
+                .ok_or_else(|| TauError::NeedsResolution(units.to_string())),
+        }
+    }
+
+    /// Checks the parameters against the shape before planning.
+    pub fn validate(&self, units: &str) -> Result<(), TauError> {
+        if let TauRule::Relative { alpha, min_fraction } = self {
+            if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) {
+                return Err(TauError::Bad(format!("alpha {alpha} must be in [0, 1)")));
+            }
+            if !(min_fraction.is_finite() && *min_fraction >= 0.0) {
+                return Err(TauError::Bad(format!("min_fraction {min_fraction} must be ≥ 0")));
+            }
+        }
+        self.px_per_unit(units).map(|_| ())
+    }
+
+    /// The threshold for an attempt whose best margin is `gmax`.
+    pub fn threshold(&self, gmax: f64, ctx: &TauContext) -> Result<Threshold, TauError> {
+        match self {
+            TauRule::Relative { alpha, min_fraction } => {
+                let tau_abs = min_fraction * ctx.hull_perimeter;
+                Ok(Threshold { tau: (alpha * gmax).max(tau_abs), tau_abs, tau_px2: None })
+            }
+            TauRule::Paper { .. } => {
+                let ppu = self.px_per_unit(&ctx.units)?.expect("paper rule has a resolution");
+                let abs_px2 = paper_tau_abs_px2(ctx.boundary_length * ppu);
+                let g_px = gmax.max(0.0) * ppu;
+                let tau_px2 = (0.25 * g_px * g_px).max(abs_px2);
+                Ok(Threshold { tau: tau_px2.sqrt() / ppu, tau_abs: abs_px2.sqrt() / ppu, tau_px2: Some(tau_px2) })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_table1_arithmetic() {
+        // Table 1, item 5: a 347-point boundary → τ_abs = 144.58 px²; tolerance 145 passes.
+        assert!((paper_tau_abs_px2(347.0) - 144.5833).abs() < 1e-3);
+        // Item 1: 1107 points → 461.25 px² > 441, so the 3-finger result is rejected.
+        assert!((paper_tau_abs_px2(1107.0) - 461.25).abs() < 1e-9);
+        let ctx = TauContext { boundary_length: 1107.0, hull_perimeter: 1107.0, units: "px".into() };
+        let t = TauRule::Paper { px_per_unit: None }.threshold(21.0, &ctx).unwrap();
+        assert_eq!(t.tau_px2, Some(461.25));
+        assert!(21.0 < t.tau, "441 px² does not exceed τ");
+        // A 4-finger result of 2025 px² (45 px): τ = max(0.25 · 2025, 461.25) = 506.25 px².
+        let t4 = TauRule::Paper { px_per_unit: None }.threshold(45.0, &ctx).unwrap();
+        assert_eq!(t4.tau_px2, Some(506.25));
+    }
+
+    #[test]
+    fn metric_paper_rule_needs_a_resolution() {
+        assert!(TauRule::Paper { px_per_unit: None }.validate("em").is_err());
+        assert!(TauRule::Paper { px_per_unit: None }.validate("m").is_ok());
+    }
+}
