@@ -31,6 +31,9 @@ pub mod margin;
 pub mod pivots;
 pub mod plan;
 pub mod record;
+#[cfg(feature = "rerun")]
+pub mod recording;
+pub mod replay;
 pub mod report;
 pub mod rng;
 pub mod search;

@@ -292,3 +292,54 @@ fn exact_solver_equals_exhaustive_on_random_polygons() {
         }
     }
 }
+
+#[test]
+fn ga_is_bit_identical_for_a_seed_and_differs_across_seeds() {
+    let shape = builtin::polygon();
+    let p = |seed| PlanParams { solver: SolverKind::Ga, seed, pivots: 96, ..PlanParams::default() };
+    let a = plan(&shape, &p(7)).unwrap();
+    let b = plan(&shape, &p(7)).unwrap();
+    let bits = |r: &PlanReport| {
+        let pl = r.plan().unwrap();
+        (pl.fingers.iter().map(|f| f.pivot).collect::<Vec<_>>(), pl.margin.to_bits(), pl.scatter.to_bits(),
+         r.attempts.iter().map(|a| a.global_max.map(f64::to_bits)).collect::<Vec<_>>())
+    };
+    assert_eq!(bits(&a), bits(&b));
+    // Another seed explores differently (its generation history differs even if the answer agrees).
+    let mut rec_a = GenerationLog::default();
+    let mut rec_c = GenerationLog::default();
+    caging_planner::plan::plan_with_recorder(&shape, &p(7), &mut rec_a).unwrap();
+    caging_planner::plan::plan_with_recorder(&shape, &p(8), &mut rec_c).unwrap();
+    assert_ne!(rec_a.0, rec_c.0);
+}
+
+#[derive(Default)]
+struct GenerationLog(Vec<(usize, Vec<Vec<usize>>)>);
+
+impl caging_planner::record::Recorder for GenerationLog {
+    fn generation(&mut self, g: &caging_planner::search::ga::GenerationReport) {
+        self.0.push((g.index, g.population.clone()));
+    }
+}
+
+#[test]
+fn ga_genomes_stay_valid_and_its_best_margin_never_falls_within_an_attempt() {
+    use caging_planner::search::ga::{GaParams, GaRun, Phase};
+    let shape = builtin::polygon();
+    let r = plan(&shape, &PlanParams { pivots: 200, ..PlanParams::default() }).unwrap();
+    let mut run = GaRun::new(&r.table, 4, Phase::MaxMargin, ScatterKind::Perimeter, &GaParams::default(), Rng::new(3), None);
+    let mut last = f64::NEG_INFINITY;
+    for _ in 0..60 {
+        let g = run.step();
+        for genome in &g.population {
+            assert_eq!(genome.len(), 4);
+            assert!(genome.windows(2).all(|w| w[0] < w[1]), "distinct, CCW: {genome:?}");
+            assert!(*genome.last().unwrap() < 200);
+        }
+        assert!(g.best_margin >= last, "elitism keeps the best margin");
+        last = g.best_margin;
+    }
+    let best = exact::max_margin(&r.table, 4).unwrap().margin;
+    assert!(last >= 0.99 * best, "GA {last} vs exact {best}");
+    assert!(last <= best + 1e-15, "the GA never beats the exact optimum");
+}

@@ -1,0 +1,41 @@
+//! `caging plan SHAPE [flags] [--json] [--save F]`.
+
+use super::common::{load_shape_arg, with_recorder, PlanFlags};
+use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
+use caging_planner::plan::plan_with_recorder;
+use caging_planner::report::{plan_json, plan_table};
+use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `caging plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Shape file (.json outline or dataset, .png mask) or built-in name (polygon, rectangle, cylinder).
+    #[arg(default_value = "polygon")]
+    pub shape: String,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+    /// Print the `caging.plan/1` JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a Rerun recording of every stage.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub save: Option<PathBuf>,
+}
+
+/// Runs `caging plan`.
+pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
+    let shape = load_shape_arg(&args.shape)?;
+    let params = args.flags.to_params()?;
+    let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
+        plan_with_recorder(&shape, &params, rec).map_err(|e| CliError::input(format!("{}: {e}", args.shape)))
+    })?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&plan_json(&report)).map_err(CliError::failure)?;
+        writeln!(out, "{text}")?;
+    } else {
+        write!(out, "{}", plan_table(&report))?;
+    }
+    Ok(if report.plan().is_some() { EXIT_OK } else { EXIT_NO_CAGE })
+}

@@ -1,0 +1,66 @@
+//! `caging view SHAPE [--screenshot FILE.png] [--stage S]` and the default viewer.
+
+use super::{CliError, CliResult, EXIT_OK};
+use crate::viewer::{screenshot, ScreenshotRequest, ShapeSource, ViewStage};
+use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `caging view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// Shape file or built-in name.
+    #[arg(default_value = "polygon")]
+    pub shape: String,
+    /// Render one frame to this PNG and exit (offscreen; no display needed).
+    #[arg(long, value_name = "FILE.png")]
+    pub screenshot: Option<PathBuf>,
+    /// Pipeline stage to show (boundary, pivots, hull, cspace, search, plan).
+    #[arg(long)]
+    pub stage: Option<String>,
+    /// Screenshot size in points, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1360x860")]
+    pub size: String,
+}
+
+/// Runs `caging view`.
+pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
+    let stage = match &args.stage {
+        None => None,
+        Some(s) => Some(ViewStage::parse(s).ok_or_else(|| {
+            let names: Vec<&str> = ViewStage::ALL.iter().map(|s| s.name()).collect();
+            CliError::input(format!("--stage {s}: expected one of {}", names.join(", ")))
+        })?),
+    };
+    let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
+    let Some(path) = args.screenshot else {
+        if stage.is_some() {
+            return Err(CliError::input("--stage needs --screenshot"));
+        }
+        crate::viewer::open(Some(PathBuf::from(args.shape))).map_err(CliError::failure)?;
+        return Ok(EXIT_OK);
+    };
+    // Validate the shape first so a bad file exits 2 like the other subcommands.
+    source.load().map_err(CliError::input)?;
+    let size = parse_size(&args.size)?;
+    let req = ScreenshotRequest { source, stage: stage.unwrap_or(ViewStage::Plan), path: path.clone(), size };
+    screenshot(&req).map_err(CliError::failure)?;
+    writeln!(out, "wrote {}", path.display())?;
+    Ok(EXIT_OK)
+}
+
+fn parse_size(s: &str) -> Result<[f32; 2], CliError> {
+    let bad = || CliError::input(format!("--size {s}: expected WIDTHxHEIGHT, e.g. 1360x860"));
+    let (w, h) = s.split_once('x').ok_or_else(bad)?;
+    let (w, h): (f32, f32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
+    if !(64.0..=8192.0).contains(&w) || !(64.0..=8192.0).contains(&h) {
+        return Err(bad());
+    }
+    Ok([w, h])
+}
+
+/// `caging` without arguments.
+pub fn open_default() -> CliResult {
+    crate::viewer::open(None).map_err(CliError::failure)?;
+    Ok(EXIT_OK)
+}

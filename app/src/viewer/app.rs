@@ -1,0 +1,393 @@
+//! The eframe app: owns the persisted [`Settings`], the runtime [`Session`] and handles (job,
+//! dialogs), draws the panels and applies their [`Command`]s after the frame.
+
+use super::canvas::CanvasView;
+use super::export::{self, ExportKind};
+use super::file_dialog::FileDialog;
+use super::inspector::{inspector, TableSort};
+use super::panels::{self, Command};
+use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
+use super::state::Settings;
+use super::stepper::ViewStage;
+use super::teaching::Fingers;
+use super::worker::Job;
+use super::STORAGE_KEY;
+use caging_planner::input::builtin;
+use std::path::PathBuf;
+use std::sync::mpsc;
+
+/// A message in the status bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Status {
+    /// Text.
+    pub text: String,
+    /// Whether it reports an error.
+    pub error: bool,
+}
+
+/// The viewer.
+pub struct ViewerApp {
+    /// Persisted settings.
+    pub settings: Settings,
+    /// Runtime data.
+    pub session: Session,
+    /// Canvas pan/zoom/drag.
+    pub canvas: CanvasView,
+    /// Last status message.
+    pub status: Option<Status>,
+    job: Option<(u64, Job<Result<Analysis, String>>)>,
+    serial: u64,
+    dirty: bool,
+    playing: bool,
+    play_clock: f32,
+    sort: TableSort,
+    dialog: FileDialog,
+    export_folder: String,
+    pending: Vec<Command>,
+    screenshots: (mpsc::Sender<Result<PathBuf, String>>, mpsc::Receiver<Result<PathBuf, String>>),
+    rerun: Option<PathBuf>,
+}
+
+impl ViewerApp {
+    /// A viewer with `settings` on `source` (the settings' shape when `None`). A shape that fails
+    /// to load leaves the built-in polygon loaded and the error in the status bar.
+    pub fn new(settings: Settings, source: Option<ShapeSource>) -> Self {
+        let source = source.unwrap_or_else(|| settings.shape.clone());
+        let (session, status) = match source.load() {
+            Ok(shape) => (Session::new(source, shape), None),
+            Err(e) => (
+                Session::new(ShapeSource::Builtin("polygon".into()), builtin::polygon()),
+                Some(Status { text: format!("could not open {}: {e}", source.label()), error: true }),
+            ),
+        };
+        let mut app = Self {
+            settings,
+            session,
+            canvas: CanvasView::default(),
+            status,
+            job: None,
+            serial: 0,
+            dirty: false,
+            playing: false,
+            play_clock: 0.0,
+            sort: TableSort::default(),
+            dialog: FileDialog::default(),
+            export_folder: ".".into(),
+            pending: Vec::new(),
+            screenshots: mpsc::channel(),
+            rerun: export::rerun_on_path(),
+        };
+        app.settings.shape = app.session.source.clone();
+        app.replan(None);
+        app
+    }
+
+    /// The app eframe creates: settings from storage, `path` (a file or built-in name) if given.
+    pub fn from_creation_context(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> Self {
+        let settings: Settings = cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).unwrap_or_default();
+        Self::new(settings, path.map(|p| ShapeSource::from_arg(&p)))
+    }
+
+    /// Queues a command (as a panel would); it is applied at the end of the next frame.
+    pub fn queue(&mut self, c: Command) {
+        self.pending.push(c);
+    }
+
+    /// Whether a background job is running.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Plans the session's shape: on the UI thread when quick, else as a background job.
+    fn replan(&mut self, ctx: Option<&egui::Context>) {
+        self.dirty = false;
+        self.serial += 1;
+        let params = self.settings.params.to_params();
+        if let Some((_, job)) = self.job.take() {
+            job.cancel();
+        }
+        match ctx {
+            Some(ctx) if !is_quick(&params) => {
+                let shape = self.session.shape.clone();
+                let total = params.ga.generations * 2 * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
+                let job = Job::spawn("planning", total, ctx, move |tick| analyse(&shape, &params, Some(tick)));
+                self.job = Some((self.serial, job));
+            }
+            _ => {
+                let result = analyse(&self.session.shape, &params, None);
+                self.session.install(result);
+            }
+        }
+    }
+
+    fn poll_job(&mut self) {
+        let Some((serial, job)) = &self.job else { return };
+        if let Some(result) = job.poll() {
+            if *serial == self.serial {
+                self.session.install(result);
+            }
+            self.job = None;
+        }
+    }
+
+    fn open(&mut self, source: ShapeSource, ctx: Option<&egui::Context>) {
+        match source.load() {
+            Ok(shape) => self.set_shape(source, shape, ctx),
+            Err(e) => self.error(format!("could not open {}: {e}", source.label())),
+        }
+    }
+
+    fn set_shape(&mut self, source: ShapeSource, shape: caging_planner::input::Shape, ctx: Option<&egui::Context>) {
+        self.status = Some(Status { text: format!("opened {}", source.label()), error: false });
+        self.settings.shape = source.clone();
+        if let ShapeSource::File(p) = &source {
+            self.settings.last_folder = p.parent().map(PathBuf::from);
+        }
+        self.session = Session::new(source, shape);
+        self.canvas.refit();
+        self.replan(ctx);
+    }
+
+    fn error(&mut self, text: String) {
+        self.status = Some(Status { text, error: true });
+    }
+
+    fn info(&mut self, text: String) {
+        self.status = Some(Status { text, error: false });
+    }
+
+    /// Applies one command.
+    pub fn apply(&mut self, c: Command, ctx: Option<&egui::Context>) {
+        match c {
+            Command::Open(s) => self.open(s, ctx),
+            Command::Replan => self.replan(ctx),
+            Command::SetStage(s) => self.settings.stage = s,
+            Command::Step(d) => self.settings.stage = self.settings.stage.step(d),
+            Command::DragFinger { k, world, snap } => self.drag(k, world, snap),
+            Command::SelectFinger(k) => self.session.selected_finger = k,
+            Command::SelectPivot(i) => self.session.selected_pivot = i,
+            Command::ShowCandidate(i) => self.show_candidate(i),
+            Command::ResetFingers => {
+                if let Some(a) = &self.session.analysis {
+                    self.session.fingers = Fingers::of_plan(a);
+                    self.session.candidate = None;
+                }
+            }
+            Command::SetGeneration(g) => self.session.generation = g,
+            Command::TogglePlay => self.toggle_play(),
+            Command::Export(kind, path) => self.export(kind, path, ctx),
+            Command::OpenInRerun => self.open_in_rerun(),
+            Command::CancelJob => {
+                if let Some((_, job)) = self.job.take() {
+                    job.cancel();
+                    self.info("planning cancelled; the previous plan stays".into());
+                }
+            }
+            Command::OpenFileDialog => self.dialog.show_at(self.settings.last_folder.as_deref()),
+            Command::Refit => self.canvas.refit(),
+        }
+    }
+
+    fn drag(&mut self, k: usize, world: caging_planner::kernel::Vec2, snap: bool) {
+        let (Some(a), Some(f)) = (self.session.analysis.as_ref(), self.session.fingers.as_mut()) else { return };
+        if k >= f.len() {
+            return;
+        }
+        let moved = f.drag_to(a, k, world, snap);
+        self.canvas.dragging = Some(moved);
+        self.session.selected_finger = moved;
+        self.session.candidate = None;
+    }
+
+    fn show_candidate(&mut self, i: usize) {
+        let Some(a) = self.session.analysis.as_ref() else { return };
+        let Some(c) = a.candidates.as_ref().ok().and_then(|c| c.get(i)) else { return };
+        self.session.fingers = Some(Fingers::of_candidate(a, c, i));
+        self.session.candidate = Some(i);
+        self.settings.stage = ViewStage::Plan;
+    }
+
+    fn toggle_play(&mut self) {
+        let n = self.session.analysis.as_ref().map_or(0, |a| a.generations.len());
+        if n == 0 {
+            self.playing = false;
+            return;
+        }
+        self.playing = !self.playing;
+        if self.playing && self.session.generation + 1 >= n {
+            self.session.generation = 0;
+        }
+    }
+
+    fn export(&mut self, kind: ExportKind, path: PathBuf, ctx: Option<&egui::Context>) {
+        let result = match kind {
+            ExportKind::PlanJson => match &self.session.analysis {
+                Some(a) => export::export_plan_json(&a.report, &path),
+                None => Err("there is no plan to export".into()),
+            },
+            ExportKind::Recording => export::export_recording(&self.session.shape, &self.settings.params.to_params(), &path),
+            ExportKind::CanvasPng => return self.export_png(path, ctx),
+        };
+        match result {
+            Ok(()) => self.info(format!("wrote {}", path.display())),
+            Err(e) => self.error(format!("export failed: {e}")),
+        }
+    }
+
+    fn export_png(&mut self, path: PathBuf, ctx: Option<&egui::Context>) {
+        let (Some(ctx), Some((rect, _))) = (ctx, self.canvas.last) else {
+            return self.error("export failed: the canvas has not been drawn yet".into());
+        };
+        let tx = self.screenshots.0.clone();
+        let ppp = ctx.pixels_per_point();
+        let repaint = ctx.clone();
+        ctx.request_screenshot(move |image| {
+            let _ = tx.send(export::export_png(&image, rect, ppp, &path).map(|()| path));
+            repaint.request_repaint();
+        });
+        self.info("capturing the canvas…".into());
+    }
+
+    fn open_in_rerun(&mut self) {
+        let Some(rerun) = self.rerun.clone() else { return };
+        let path = std::env::temp_dir().join(format!("caging-{}-{}.rrd", self.session.shape.name, std::process::id()));
+        match export::export_recording(&self.session.shape, &self.settings.params.to_params(), &path) {
+            Ok(()) => match std::process::Command::new(&rerun).arg(&path).spawn() {
+                Ok(_) => self.info(format!("opened {} in Rerun", path.display())),
+                Err(e) => self.error(format!("could not start {}: {e}", rerun.display())),
+            },
+            Err(e) => self.error(format!("export failed: {e}")),
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        ctx.input(|i| {
+            if i.key_pressed(egui::Key::ArrowRight) {
+                self.pending.push(Command::Step(1));
+            }
+            if i.key_pressed(egui::Key::ArrowLeft) {
+                self.pending.push(Command::Step(-1));
+            }
+            if i.key_pressed(egui::Key::Space) {
+                self.pending.push(Command::TogglePlay);
+            }
+            if i.key_pressed(egui::Key::R) {
+                self.pending.push(Command::Replan);
+            }
+            if i.key_pressed(egui::Key::Escape) {
+                self.pending.push(Command::CancelJob);
+            }
+        });
+    }
+
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            self.pending.push(Command::Open(ShapeSource::File(f.path().to_path_buf())));
+        }
+    }
+
+    fn advance_playback(&mut self, ctx: &egui::Context) {
+        if !self.playing {
+            return;
+        }
+        let n = self.session.analysis.as_ref().map_or(0, |a| a.generations.len());
+        self.play_clock += ctx.input(|i| i.stable_dt) * self.settings.play_speed;
+        while self.play_clock >= 1.0 {
+            self.play_clock -= 1.0;
+            if self.session.generation + 1 < n {
+                self.session.generation += 1;
+            } else {
+                self.playing = false;
+            }
+        }
+        ctx.request_repaint();
+    }
+
+    fn status_bar(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        ui.horizontal(|ui| {
+            if let Some((_, job)) = &self.job {
+                ui.spinner();
+                let bar = match job.fraction() {
+                    Some(f) => egui::ProgressBar::new(f).show_percentage(),
+                    None => egui::ProgressBar::new(0.0).animate(true),
+                };
+                ui.add(bar.desired_width(200.0));
+                ui.label(format!("{} · {} generations · {:.1} s", job.label, job.ticks(), job.elapsed()));
+                if ui.button("Cancel (Esc)").clicked() {
+                    commands.push(Command::CancelJob);
+                }
+                ui.separator();
+            }
+            if let Some(s) = &self.status {
+                let color = if s.error { super::palette::LIMITING } else { ui.visuals().text_color() };
+                ui.colored_label(color, &s.text);
+            }
+        });
+    }
+
+    /// Draws one frame (the body of [`eframe::App::ui`], without the window frame).
+    pub fn frame(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.poll_job();
+        while let Ok(r) = self.screenshots.1.try_recv() {
+            match r {
+                Ok(p) => self.info(format!("wrote {}", p.display())),
+                Err(e) => self.error(format!("export failed: {e}")),
+            }
+        }
+        self.dropped_files(&ctx);
+        self.shortcuts(&ctx);
+        self.advance_playback(&ctx);
+        let mut commands = std::mem::take(&mut self.pending);
+        egui::Panel::top("stepper").show(ui, |ui| {
+            panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
+        });
+        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, &mut commands));
+        egui::Panel::left("controls").default_size(270.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                panels::shapes_panel(ui, &self.session.source, &mut commands);
+                ui.separator();
+                if panels::params_panel(ui, &mut self.settings) {
+                    if is_quick(&self.settings.params.to_params()) {
+                        commands.push(Command::Replan);
+                    } else {
+                        self.dirty = true;
+                    }
+                }
+                ui.separator();
+                panels::layers_panel(ui, &mut self.settings);
+                ui.separator();
+                let stem = self.session.shape.name.clone();
+                panels::export_panel(ui, &mut self.export_folder, &stem, self.rerun.is_some(), &mut commands);
+            });
+        });
+        egui::Panel::right("inspector").default_size(360.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                inspector(ui, &self.session, self.settings.stage, &mut self.sort, self.playing, &mut commands);
+            });
+        });
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            self.canvas.show(ui, &self.session, &self.settings, &mut commands);
+        });
+        if let Some(p) = self.dialog.ui(&ctx) {
+            commands.push(Command::Open(ShapeSource::File(p)));
+        }
+        for c in commands {
+            self.apply(c, Some(&ctx));
+        }
+    }
+}
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.frame(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, STORAGE_KEY, &self.settings);
+    }
+}

@@ -1,0 +1,239 @@
+//! The right-hand panel: what the current stage computed, the plan's numbers, the teaching
+//! verdict, the GA's generations with a plot, and Algorithm 1's candidate table.
+
+use super::palette;
+use super::panels::Command;
+use super::session::Session;
+use super::stepper::ViewStage;
+use super::teaching::FingerSource;
+use caging_planner::plan::PlanOutcome;
+use egui::{RichText, Ui};
+use egui_plot::{Legend, Line, Plot, VLine};
+
+/// Sort order of the candidate table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SortKey {
+    /// Least scatter first (Algorithm 1's order).
+    #[default]
+    Scatter,
+    /// Largest margin first.
+    Margin,
+    /// Lexicographic by pivots.
+    Pivots,
+}
+
+/// Candidate table sorting (runtime).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TableSort {
+    /// Column.
+    pub key: SortKey,
+    /// Reversed.
+    pub reversed: bool,
+}
+
+/// Draws the inspector for `stage`.
+pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut TableSort, playing: bool, commands: &mut Vec<Command>) {
+    ui.heading(format!("Stage: {}", stage.name()));
+    ui.label(stage.describe());
+    ui.separator();
+    if let Some(e) = &session.plan_error {
+        ui.colored_label(palette::LIMITING, format!("Cannot plan: {e}"));
+    }
+    let Some(a) = session.analysis.as_ref() else { return };
+    let r = &a.report;
+    let u = &r.shape.units;
+    match stage {
+        ViewStage::Boundary => {
+            ui.label(format!("{} boundary points, length {:.6} {u}", r.cloud.len(), r.cloud.length()));
+            ui.label(format!("normals: {:?}", r.cloud.estimate));
+            ui.label(format!("{:.3} ms", r.timing.boundary));
+        }
+        ViewStage::Pivots => {
+            ui.label(format!("{} pivots, step {:.6} {u}, finger radius {}", r.pivots.len(), r.pivots.step, r.pivots.finger_radius));
+            ui.label(format!("{:.3} ms", r.timing.pivots));
+        }
+        ViewStage::Hull => {
+            let c = &r.convexified;
+            ui.label(format!(
+                "{} target: solidity {:.4}; simplified to {} points, hull of {} vertices",
+                if c.convex { "convex" } else { "concave (planned on its hull)" },
+                c.solidity,
+                c.simplified.len(),
+                c.hull.core.len()
+            ));
+            ui.label(format!("{:.3} ms", r.timing.convexify));
+        }
+        ViewStage::Cspace => {
+            let d = &r.difference_body;
+            ui.label(format!("D: {} core vertices, radius {:.6} {u}, perimeter {:.6} {u}", d.core.len(), d.radius, d.perimeter()));
+            if let Some(p) = r.pivots.list.get(session.selected_pivot) {
+                ui.label(format!("CC region of pivot {} at ({:.4}, {:.4})", session.selected_pivot, p.position.x, p.position.y));
+            }
+            ui.label(format!("pair table {0} × {0}, {1:.3} ms", r.table.len(), r.timing.cspace));
+        }
+        ViewStage::Search => {
+            attempts(ui, session);
+            generations(ui, session, playing, commands);
+            candidate_table(ui, session, sort, commands);
+        }
+        ViewStage::Plan => {
+            plan_summary(ui, session);
+            ui.separator();
+            teaching(ui, session, commands);
+        }
+    }
+}
+
+fn attempts(ui: &mut Ui, session: &Session) {
+    let Some(a) = session.analysis.as_ref() else { return };
+    ui.strong("Algorithm 1");
+    egui::Grid::new("attempts").striped(true).show(ui, |ui| {
+        ui.label("fingers");
+        ui.label("gmax");
+        ui.label("τ");
+        ui.label("accepted");
+        ui.label("ms");
+        ui.end_row();
+        for t in &a.report.attempts {
+            ui.label(t.fingers.to_string());
+            ui.label(t.global_max.map_or("no closure".into(), |g| format!("{g:.6}")));
+            ui.label(t.threshold.map_or("–".into(), |t| format!("{:.6}", t.tau)));
+            ui.label(if t.accepted { "yes" } else { "no" });
+            ui.label(format!("{:.2}", t.millis));
+            ui.end_row();
+        }
+    });
+    ui.label(format!("solver {}, search {:.2} ms", a.report.solver.name(), a.report.timing.search));
+}
+
+fn generations(ui: &mut Ui, session: &Session, playing: bool, commands: &mut Vec<Command>) {
+    let Some(a) = session.analysis.as_ref() else { return };
+    ui.separator();
+    ui.strong("GA generations");
+    if a.generations.is_empty() {
+        ui.label(format!("The {} solver has no generations; pick solver `ga` to watch the GA.", a.report.solver.name()));
+        return;
+    }
+    let last = a.generations.len() - 1;
+    let mut g = session.generation.min(last);
+    ui.horizontal(|ui| {
+        if ui.button(if playing { "pause" } else { "play" }).on_hover_text("Space").clicked() {
+            commands.push(Command::TogglePlay);
+        }
+        if ui.add(egui::Slider::new(&mut g, 0..=last).text("generation")).changed() {
+            commands.push(Command::SetGeneration(g));
+        }
+    });
+    let rep = &a.generations[g];
+    ui.label(format!(
+        "{} fingers, {:?}: best margin {:.6}, mean {:.6}, diversity {:.2}",
+        rep.fingers, rep.phase, rep.best_margin, rep.mean_margin, rep.diversity
+    ));
+    let best: Vec<[f64; 2]> = a.generations.iter().filter(|r| r.best_margin.is_finite()).map(|r| [r.index as f64, r.best_margin]).collect();
+    let mean: Vec<[f64; 2]> = a.generations.iter().filter(|r| r.mean_margin.is_finite()).map(|r| [r.index as f64, r.mean_margin]).collect();
+    Plot::new("ga_plot").height(160.0).legend(Legend::default()).x_axis_label("generation").show(ui, |p| {
+        p.line(Line::new("best margin", best));
+        p.line(Line::new("mean margin", mean));
+        p.vline(VLine::new("shown", rep.index as f64));
+    });
+}
+
+fn candidate_table(ui: &mut Ui, session: &Session, sort: &mut TableSort, commands: &mut Vec<Command>) {
+    let Some(a) = session.analysis.as_ref() else { return };
+    ui.separator();
+    ui.strong("Candidate set D (margin > τ)");
+    let rows = match &a.candidates {
+        Ok(r) => r,
+        Err(why) => {
+            ui.label(why.as_str());
+            return;
+        }
+    };
+    ui.label(format!("{} sets shown (least scatter first; click a row to show it)", rows.len()));
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    match sort.key {
+        SortKey::Scatter => {}
+        SortKey::Margin => order.sort_by(|&x, &y| rows[y].margin.total_cmp(&rows[x].margin)),
+        SortKey::Pivots => order.sort_by(|&x, &y| rows[x].fingers.cmp(&rows[y].fingers)),
+    }
+    if sort.reversed {
+        order.reverse();
+    }
+    let header = |ui: &mut Ui, sort: &mut TableSort, key: SortKey, label: &str| {
+        let arrow = if sort.key == key { if sort.reversed { " ^" } else { " v" } } else { "" };
+        if ui.button(format!("{label}{arrow}")).clicked() {
+            *sort = TableSort { key, reversed: sort.key == key && !sort.reversed };
+        }
+    };
+    egui::ScrollArea::vertical().max_height(260.0).id_salt("candidates").show(ui, |ui| {
+        egui::Grid::new("candidates_grid").striped(true).show(ui, |ui| {
+            header(ui, sort, SortKey::Pivots, "pivots");
+            header(ui, sort, SortKey::Margin, "margin");
+            header(ui, sort, SortKey::Scatter, "scatter");
+            ui.end_row();
+            for &i in &order {
+                let c = &rows[i];
+                let text = format!("{:?}", c.fingers);
+                if ui.selectable_label(session.candidate == Some(i), text).clicked() {
+                    commands.push(Command::ShowCandidate(i));
+                }
+                ui.label(format!("{:.6}", c.margin));
+                ui.label(format!("{:.6}", c.scatter));
+                ui.end_row();
+            }
+        });
+    });
+}
+
+fn plan_summary(ui: &mut Ui, session: &Session) {
+    let Some(a) = session.analysis.as_ref() else { return };
+    let r = &a.report;
+    let u = &r.shape.units;
+    match &r.outcome {
+        PlanOutcome::Caged(p) => {
+            ui.label(RichText::new(format!("plan margin b = {:.6} {u}", p.margin)).strong());
+            ui.label(format!("{} fingers, scatter {:.6} {u}, τ {:.6}, gmax {:.6}", p.fingers.len(), p.scatter, p.tau, p.global_max));
+            ui.label(format!("solver {}, planned in {:.2} ms", r.solver.name(), r.timing.total));
+        }
+        PlanOutcome::NoCage { reason, .. } => {
+            ui.colored_label(palette::LIMITING, format!("No cage: {reason}"));
+        }
+    }
+}
+
+fn teaching(ui: &mut Ui, session: &Session, commands: &mut Vec<Command>) {
+    let Some(f) = session.fingers.as_ref() else { return };
+    let u = &session.shape.units;
+    ui.strong("Shown fingers");
+    ui.label(match f.source {
+        FingerSource::Plan => "the plan's fingers (drag one to move it)".to_string(),
+        FingerSource::Candidate(i) => format!("candidate row {i}"),
+        FingerSource::Dragged => "moved by hand".to_string(),
+    });
+    let e = &f.geometry.evaluation;
+    ui.label(RichText::new(match e.margin {
+        Some(m) => format!("shown margin b = {m:.6} {u}"),
+        None => "shown margin: none (no closure)".to_string(),
+    }).strong());
+    ui.label(format!("closure: {}", if e.closure { "yes" } else { "no" }));
+    let verdict = f.verdict();
+    let color = if matches!(verdict, super::teaching::Verdict::Caged { .. }) { egui::Color32::LIGHT_GREEN } else { palette::LIMITING };
+    ui.colored_label(color, verdict.sentence(u));
+    egui::Grid::new("finger_margins").striped(true).show(ui, |ui| {
+        ui.label("finger");
+        ui.label("a_k");
+        ui.label("slack to next");
+        ui.end_row();
+        for (k, m) in e.finger_margins.iter().enumerate() {
+            let limiting = k == e.limiting_pair;
+            ui.colored_label(palette::finger_color(k), format!("finger {k}"));
+            ui.label(format!("{m:.6}"));
+            let s = RichText::new(format!("{:.6}", e.pair_slacks[k]));
+            ui.label(if limiting { s.color(palette::LIMITING).strong() } else { s });
+            ui.end_row();
+        }
+    });
+    if f.source != FingerSource::Plan && ui.button("Reset to the plan").clicked() {
+        commands.push(Command::ResetFingers);
+    }
+}

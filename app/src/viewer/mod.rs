@@ -1,0 +1,55 @@
+//! The eframe visual debugger (issue 6): step through a plan stage by stage, drag fingers in
+//! teaching mode, inspect the GA and Algorithm 1's candidate set, export what is shown.
+//!
+//! It wraps `caging-planner` and never re-implements planner logic: every number on screen comes
+//! from [`caging_planner::plan::plan_with_recorder`], [`caging_planner::plan::PlanGeometry`],
+//! [`caging_planner::margin::evaluate_positions`] or [`caging_planner::search::exhaustive::candidates`].
+//!
+//! Layout (after the app habits of the project's STYLE page):
+//! - [`state`]: the persisted [`state::Settings`] (parameters, layers, stage), apart from
+//! - [`session`]: runtime data (the loaded shape, the plan, the teaching fingers, jobs);
+//! - [`panels`] draw widgets and return [`panels::Command`]s, applied after the frame by [`app`];
+//! - [`canvas`]: the model in world coordinates with one `to_screen` transform;
+//! - [`worker`]: long work (the GA at high resolution) off the UI thread, with progress;
+//! - [`stepper`], [`teaching`], [`export`], [`screenshot`], [`file_dialog`], [`palette`].
+
+pub mod app;
+pub mod canvas;
+pub mod export;
+pub mod file_dialog;
+pub mod inspector;
+pub mod palette;
+pub mod panels;
+pub mod screenshot;
+pub mod session;
+pub mod state;
+pub mod stepper;
+pub mod teaching;
+pub mod worker;
+
+pub use app::ViewerApp;
+pub use screenshot::{screenshot, ScreenshotRequest};
+pub use session::ShapeSource;
+pub use stepper::ViewStage;
+
+use std::path::PathBuf;
+
+/// Key of the persisted settings in eframe's storage.
+pub const STORAGE_KEY: &str = "caging.viewer/1";
+
+/// Opens the viewer on `shape` (a file or a built-in name; the built-in default when `None`).
+pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("caging — visual debugger")
+            .with_inner_size([1360.0, 860.0])
+            .with_drag_and_drop(true),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "caging",
+        options,
+        Box::new(move |cc| Ok(Box::new(ViewerApp::from_creation_context(cc, shape)))),
+    )
+    .map_err(|e| anyhow::anyhow!("cannot open the viewer window: {e}"))
+}

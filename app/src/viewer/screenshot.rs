@@ -1,0 +1,41 @@
+//! `caging view SHAPE --screenshot FILE.png [--stage S]`: one frame of the app rendered
+//! offscreen with egui_kittest's wgpu renderer (no window, no display; set `WGPU_BACKEND=gl` to
+//! use Mesa's llvmpipe through EGL on a machine without a GPU).
+
+use super::app::ViewerApp;
+use super::session::ShapeSource;
+use super::state::Settings;
+use super::stepper::ViewStage;
+use std::path::PathBuf;
+
+/// What to render.
+#[derive(Clone, Debug)]
+pub struct ScreenshotRequest {
+    /// The shape.
+    pub source: ShapeSource,
+    /// The stage shown.
+    pub stage: ViewStage,
+    /// Output PNG.
+    pub path: PathBuf,
+    /// Window size in points.
+    pub size: [f32; 2],
+}
+
+/// Renders one frame of a fresh viewer (default settings) and writes it as PNG.
+pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
+    let settings = Settings { stage: req.stage, ..Settings::default() };
+    let app = ViewerApp::new(settings, Some(req.source.clone()));
+    if let Some(s) = app.status.as_ref().filter(|s| s.error) {
+        anyhow::bail!("{}", s.text);
+    }
+    let mut harness = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(req.size[0], req.size[1]))
+        .wgpu()
+        .build_eframe(|_cc| app);
+    // A few frames: the first lays out panels, the next ones settle their sizes.
+    harness.run_steps(4);
+    let image = harness.render().map_err(|e| anyhow::anyhow!("rendering failed: {e}"))?;
+    let mut bytes = Vec::new();
+    image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+    super::export::write_atomic(&req.path, &bytes).map_err(|e| anyhow::anyhow!(e))
+}

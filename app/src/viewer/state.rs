@@ -1,0 +1,178 @@
+//! The persisted part of the viewer (eframe storage): planner parameters, layer toggles, the
+//! stage, the last shape. Runtime data (plans, jobs, textures) lives in [`super::session`].
+
+use super::session::ShapeSource;
+use super::stepper::ViewStage;
+use caging_planner::margin::ScatterKind;
+use caging_planner::plan::PlanParams;
+use caging_planner::search::SolverKind;
+use caging_planner::tau::TauRule;
+use serde::{Deserialize, Serialize};
+
+/// Which canvas layers are drawn (a layer also waits for the stage that introduces it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Layers {
+    /// Object outline (and holes).
+    pub outline: bool,
+    /// Boundary cloud points.
+    pub cloud: bool,
+    /// Boundary normals.
+    pub normals: bool,
+    /// Convex hull planned on.
+    pub hull: bool,
+    /// Pivots.
+    pub pivots: bool,
+    /// Pivot indices.
+    pub pivot_labels: bool,
+    /// Difference body `D` (at the origin of the object frame).
+    pub difference_body: bool,
+    /// CC regions of the selected finger's neighbours and their intersection.
+    pub cc: bool,
+    /// Breaking segments.
+    pub segments: bool,
+    /// Fingers.
+    pub fingers: bool,
+    /// GA population of the selected generation.
+    pub population: bool,
+}
+
+impl Default for Layers {
+    fn default() -> Self {
+        Self {
+            outline: true,
+            cloud: true,
+            normals: true,
+            hull: true,
+            pivots: true,
+            pivot_labels: true,
+            difference_body: true,
+            cc: true,
+            segments: true,
+            fingers: true,
+            population: true,
+        }
+    }
+}
+
+impl Layers {
+    /// Every layer with its label and the stage that introduces it.
+    pub fn table(&mut self) -> [(&'static str, ViewStage, &mut bool); 11] {
+        [
+            ("outline", ViewStage::Boundary, &mut self.outline),
+            ("boundary cloud", ViewStage::Boundary, &mut self.cloud),
+            ("normals", ViewStage::Boundary, &mut self.normals),
+            ("pivots", ViewStage::Pivots, &mut self.pivots),
+            ("pivot indices", ViewStage::Pivots, &mut self.pivot_labels),
+            ("hull", ViewStage::Hull, &mut self.hull),
+            ("difference body", ViewStage::Cspace, &mut self.difference_body),
+            ("CC regions", ViewStage::Cspace, &mut self.cc),
+            ("GA population", ViewStage::Search, &mut self.population),
+            ("breaking segments", ViewStage::Plan, &mut self.segments),
+            ("fingers", ViewStage::Plan, &mut self.fingers),
+        ]
+    }
+}
+
+/// The planner parameters as persisted (mirrors [`PlanParams`], which is not serde).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SavedParams {
+    pub pivots: usize,
+    pub min_fingers: usize,
+    pub max_fingers: usize,
+    pub solver: SolverKind,
+    pub seed: u64,
+    pub finger_radius: f64,
+    pub tau: TauRule,
+    pub scatter: ScatterKind,
+    pub ga_population: usize,
+    pub ga_generations: usize,
+    pub ga_stagnation: usize,
+    pub ga_crossover_rate: f64,
+    pub ga_mutation_rate: f64,
+}
+
+impl Default for SavedParams {
+    fn default() -> Self {
+        Self::from(&PlanParams::default())
+    }
+}
+
+impl From<&PlanParams> for SavedParams {
+    fn from(p: &PlanParams) -> Self {
+        Self {
+            pivots: p.pivots,
+            min_fingers: p.min_fingers,
+            max_fingers: p.max_fingers,
+            solver: p.solver,
+            seed: p.seed,
+            finger_radius: p.finger_radius,
+            tau: p.tau.clone(),
+            scatter: p.scatter,
+            ga_population: p.ga.population,
+            ga_generations: p.ga.generations,
+            ga_stagnation: p.ga.stagnation,
+            ga_crossover_rate: p.ga.crossover_rate,
+            ga_mutation_rate: p.ga.mutation_rate,
+        }
+    }
+}
+
+impl SavedParams {
+    /// The planner parameters (everything not saved takes its default).
+    pub fn to_params(&self) -> PlanParams {
+        let mut p = PlanParams {
+            pivots: self.pivots,
+            min_fingers: self.min_fingers,
+            max_fingers: self.max_fingers,
+            solver: self.solver,
+            seed: self.seed,
+            finger_radius: self.finger_radius,
+            tau: self.tau.clone(),
+            scatter: self.scatter,
+            ..PlanParams::default()
+        };
+        p.ga.seed = self.seed;
+        p.ga.population = self.ga_population;
+        p.ga.generations = self.ga_generations;
+        p.ga.stagnation = self.ga_stagnation;
+        p.ga.crossover_rate = self.ga_crossover_rate;
+        p.ga.mutation_rate = self.ga_mutation_rate;
+        p
+    }
+}
+
+/// Everything the viewer remembers between runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// Planner parameters.
+    pub params: SavedParams,
+    /// Layer toggles.
+    pub layers: Layers,
+    /// The stage shown.
+    pub stage: ViewStage,
+    /// The last shape opened.
+    pub shape: ShapeSource,
+    /// Teaching mode: dragged fingers stay on the boundary (hold Shift to leave it).
+    pub snap_to_boundary: bool,
+    /// GA playback speed, generations per second.
+    pub play_speed: f32,
+    /// Folder the file dialog starts in.
+    pub last_folder: Option<std::path::PathBuf>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            params: SavedParams::default(),
+            layers: Layers::default(),
+            stage: ViewStage::Plan,
+            shape: ShapeSource::Builtin("polygon".into()),
+            snap_to_boundary: true,
+            play_speed: 10.0,
+            last_folder: None,
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! The pipeline stepper: the stages the viewer walks through, each drawing what it added.
+//!
+//! boundary → pivots → hull → C/CC space → search → plan. (The physics replay stage is added
+//! when the planner's `replay` module is in the build; see the app's README section.)
+
+use serde::{Deserialize, Serialize};
+
+/// A stage of the viewer's pipeline stepper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum ViewStage {
+    /// Outline, boundary cloud and normals.
+    Boundary,
+    /// Pivots at equal arc length.
+    Pivots,
+    /// Douglas–Peucker simplification and the convex hull planned on.
+    Hull,
+    /// The difference body `D` and CC regions.
+    Cspace,
+    /// Algorithm 1's attempts, the GA's generations, the candidate set.
+    Search,
+    /// The chosen fingers, their CC regions, breaking segments and margins.
+    Plan,
+}
+
+impl ViewStage {
+    /// Every stage in order.
+    pub const ALL: [ViewStage; 6] = [
+        ViewStage::Boundary,
+        ViewStage::Pivots,
+        ViewStage::Hull,
+        ViewStage::Cspace,
+        ViewStage::Search,
+        ViewStage::Plan,
+    ];
+
+    /// Name used by `--stage` and on the stepper buttons.
+    pub fn name(self) -> &'static str {
+        match self {
+            ViewStage::Boundary => "boundary",
+            ViewStage::Pivots => "pivots",
+            ViewStage::Hull => "hull",
+            ViewStage::Cspace => "cspace",
+            ViewStage::Search => "search",
+            ViewStage::Plan => "plan",
+        }
+    }
+
+    /// Parses a stage name (`convexify` is accepted for `hull`, as in the recordings).
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.to_ascii_lowercase().as_str() {
+            "boundary" => Some(Self::Boundary),
+            "pivots" => Some(Self::Pivots),
+            "hull" | "convexify" => Some(Self::Hull),
+            "cspace" | "c-space" | "cc" => Some(Self::Cspace),
+            "search" => Some(Self::Search),
+            "plan" => Some(Self::Plan),
+            _ => None,
+        }
+    }
+
+    /// Position in [`Self::ALL`].
+    pub fn index(self) -> usize {
+        Self::ALL.iter().position(|s| *s == self).unwrap_or(0)
+    }
+
+    /// The stage `delta` steps away, clamped to the pipeline.
+    pub fn step(self, delta: i32) -> Self {
+        let i = (self.index() as i32 + delta).clamp(0, Self::ALL.len() as i32 - 1);
+        Self::ALL[i as usize]
+    }
+
+    /// One sentence saying what this stage added.
+    pub fn describe(self) -> &'static str {
+        match self {
+            ViewStage::Boundary => "The object's outline and its ordered boundary cloud with outward normals.",
+            ViewStage::Pivots => "N candidate finger positions at equal arc length along the planning body, CCW from pivot 0.",
+            ViewStage::Hull => "The boundary simplified (Douglas–Peucker) and its convex hull: the body the fingers are planned on.",
+            ViewStage::Cspace => "The difference body D = conv(A) + (-conv(A)); CC(p) = p + D is the region where another finger's C-obstacle meets the one of the finger at p. Click a pivot to move its CC region.",
+            ViewStage::Search => "Algorithm 1: gmax and τ per finger count; the GA's population per generation; the candidate set D (margin > τ) by scatter.",
+            ViewStage::Plan => "The chosen cage: fingers, the CC regions of the selected finger's neighbours and their intersection, breaking segments. Drag a finger to see the margins change.",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_steps_clamp() {
+        for s in ViewStage::ALL {
+            assert_eq!(ViewStage::parse(s.name()), Some(s));
+        }
+        assert_eq!(ViewStage::Boundary.step(-1), ViewStage::Boundary);
+        assert_eq!(ViewStage::Plan.step(1), ViewStage::Plan);
+        assert_eq!(ViewStage::Hull.step(2), ViewStage::Search);
+    }
+}

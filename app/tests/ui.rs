@@ -1,0 +1,195 @@
+//! Headless UI tests of the visual debugger (issue 6) with egui_kittest: the default shape's
+//! plan margin is shown, the stepper walks every stage, dragging a finger changes the margin,
+//! a bad file shows its error and keeps the last good shape, exports can be read back, and
+//! snapshot images of the main views stay the same.
+//!
+//! Rendering uses wgpu's GL backend (Mesa llvmpipe through EGL), so no GPU or display is needed.
+
+use caging_app::viewer::panels::Command;
+use caging_app::viewer::state::Settings;
+use caging_app::viewer::teaching::FingerSource;
+use caging_app::viewer::{export::ExportKind, ViewStage, ViewerApp};
+use caging_planner::input::builtin;
+use caging_planner::plan::{plan, PlanParams};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+
+const SIZE: [f32; 2] = [1360.0, 860.0];
+
+static GL: std::sync::Once = std::sync::Once::new();
+
+fn harness(stage: ViewStage, wgpu: bool) -> Harness<'static, ViewerApp> {
+    // Every test here renders with wgpu's GL backend (llvmpipe through EGL on CI).
+    GL.call_once(|| std::env::set_var("WGPU_BACKEND", "gl"));
+    let settings = Settings { stage, ..Settings::default() };
+    let app = ViewerApp::new(settings, None);
+    let builder = Harness::builder().with_size(egui::vec2(SIZE[0], SIZE[1]));
+    let builder = if wgpu { builder.wgpu() } else { builder };
+    let mut h = builder.build_eframe(|_cc| app);
+    h.run_steps(3);
+    h
+}
+
+fn expected_margin() -> f64 {
+    plan(&builtin::polygon(), &PlanParams::default()).unwrap().plan().unwrap().margin
+}
+
+#[test]
+fn default_shape_shows_the_plan_margin() {
+    let h = harness(ViewStage::Plan, false);
+    let m = expected_margin();
+    h.get_by_label_contains(&format!("plan margin b = {m:.6} m"));
+    assert_eq!(h.state().session.shape.name, "polygon");
+}
+
+#[test]
+fn stepper_visits_every_stage() {
+    let mut h = harness(ViewStage::Boundary, false);
+    for (i, stage) in ViewStage::ALL.iter().enumerate() {
+        if i > 0 {
+            h.key_press(egui::Key::ArrowRight);
+            h.run_steps(2);
+        }
+        assert_eq!(h.state().settings.stage, *stage);
+        h.get_by_label(&format!("Stage: {}", stage.name()));
+    }
+    h.get_by_label("< back").click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings.stage, ViewStage::Search);
+    h.get_by_label("boundary").click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings.stage, ViewStage::Boundary);
+}
+
+#[test]
+fn dragging_a_finger_changes_the_margin() {
+    let mut h = harness(ViewStage::Plan, false);
+    let before = h.state().session.fingers.as_ref().unwrap().geometry.evaluation.margin.unwrap();
+    let start = h.state().canvas.finger_screen_pos(&h.state().session, 0).expect("finger 0 drawn");
+    h.hover_at(start);
+    h.drag_at(start);
+    h.run_steps(1);
+    for step in 1..=10 {
+        h.hover_at(start + egui::vec2(4.0 * step as f32, 3.0 * step as f32));
+        h.run_steps(1);
+    }
+    let end = start + egui::vec2(40.0, 30.0);
+    h.drop_at(end);
+    h.run_steps(2);
+    let f = h.state().session.fingers.as_ref().unwrap();
+    assert_eq!(f.source, FingerSource::Dragged);
+    let after = f.geometry.evaluation.margin;
+    assert_ne!(after, Some(before), "the margin must change when a finger moves");
+    match after {
+        Some(m) => drop(h.get_by_label_contains(&format!("shown margin b = {m:.6} m"))),
+        None => drop(h.get_by_label_contains("shown margin: none (no closure)")),
+    }
+    h.get_by_label_contains(&format!("plan margin b = {before:.6} m"));
+}
+
+/// A file dropped on the window, as the native integration reports it.
+#[derive(Debug)]
+struct DroppedPath(std::path::PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_bad_file_shows_its_error_and_keeps_the_shape() {
+    let dir = std::env::temp_dir().join(format!("caging-ui-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("broken.json");
+    std::fs::write(&bad, "{\"name\": \"x\", \"outer\": [[0, 0], [1, 0]]").unwrap();
+    let mut h = harness(ViewStage::Plan, false);
+    h.input_mut().dropped_files.push(std::sync::Arc::new(DroppedPath(bad.clone())));
+    h.run_steps(3);
+    h.get_by_label_contains("could not open broken.json");
+    assert_eq!(h.state().session.shape.name, "polygon", "the last good shape stays");
+    assert!(h.state().session.analysis.is_some());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn plan_json_export_reads_back() {
+    let dir = std::env::temp_dir().join(format!("caging-ui-json-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("polygon.plan.json");
+    let mut h = harness(ViewStage::Plan, false);
+    h.state_mut().queue(Command::Export(ExportKind::PlanJson, path.clone()));
+    h.run_steps(2);
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(v["schema"], "caging.plan/1");
+    // serde_json's default float parsing may differ from the written value in the last bit.
+    let m = v["result"]["margin"].as_f64().unwrap();
+    assert!((m - expected_margin()).abs() <= 1e-15 * m.abs(), "{m} vs {}", expected_margin());
+    h.get_by_label_contains("wrote");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn recording_export_reads_back() {
+    let dir = std::env::temp_dir().join(format!("caging-ui-rrd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("polygon.rrd");
+    let mut h = harness(ViewStage::Plan, false);
+    h.state_mut().queue(Command::Export(ExportKind::Recording, path.clone()));
+    h.run_steps(2);
+    let status = h.state().status.clone().unwrap();
+    assert!(!status.error, "{}", status.text);
+    assert!(std::fs::metadata(&path).unwrap().len() > 0);
+    let entities = recorded_entities(&path);
+    for e in ["shape/outline", "pivots", "cspace/difference_body", "plan/fingers", "plan/summary"] {
+        assert!(entities.contains(e), "{e} missing from {entities:?}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Entity paths (without the leading `/`) of the recording store in an `.rrd` file, read with
+/// Rerun's own reader.
+fn recorded_entities(path: &std::path::Path) -> std::collections::BTreeSet<String> {
+    use rerun::dataframe::external::re_query::StorageEngineLike as _;
+    use rerun::dataframe::{ChunkStoreConfig, QueryEngine};
+    let engines = QueryEngine::from_rrd_filepath(&ChunkStoreConfig::ALL_DISABLED, path).unwrap();
+    let mut out = std::collections::BTreeSet::new();
+    for (id, engine) in &engines {
+        if id.kind() == rerun::StoreKind::Recording {
+            engine.engine.with(|store, _| {
+                for chunk in store.iter_physical_chunks() {
+                    out.insert(chunk.entity_path().to_string().trim_start_matches('/').to_string());
+                }
+            });
+        }
+    }
+    out
+}
+
+fn snapshot(stage: ViewStage) {
+    let mut h = harness(stage, true);
+    h.snapshot(format!("viewer_{}", stage.name()));
+}
+
+#[test]
+fn snapshot_boundary() {
+    snapshot(ViewStage::Boundary);
+}
+
+#[test]
+fn snapshot_cspace() {
+    snapshot(ViewStage::Cspace);
+}
+
+#[test]
+fn snapshot_search() {
+    snapshot(ViewStage::Search);
+}
+
+#[test]
+fn snapshot_plan() {
+    snapshot(ViewStage::Plan);
+}

@@ -1,0 +1,311 @@
+//! One small `log_*` step per [`crate::record::Recorder`] event: turns the planner's plain data
+//! into the archetypes of [`super::layout`] and sends them on the right timeline.
+
+use super::layout::{self as L, cc_entity};
+use super::palette::{finger_color, BOUNDARY_COLOR, DIFFERENCE_BODY_COLOR, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR};
+use crate::boundary::BoundaryCloud;
+use crate::etplanning::Attempt;
+use crate::hull::RoundedConvex;
+use crate::input::{Outline, Shape};
+use crate::kernel::Vec2;
+use crate::pivots::Pivots;
+use crate::plan::{Convexified, PlanGeometry};
+use crate::record::{ReplayFrame, Stage};
+use crate::search::ga::GenerationReport;
+use rerun::components::{Radius, TextLogLevel};
+use rerun::{Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars, TextDocument, TextLog};
+
+/// Relative chord error of sampled rounded outlines (the JSON report's `hull` uses the same).
+const SAMPLING_REL_ERROR: f64 = 1e-4;
+/// Normals are drawn this long, relative to the boundary's bounding-box diagonal.
+const NORMAL_LENGTH_REL: f64 = 0.04;
+/// Marker size of point fingers (`r = 0`), in UI points.
+const POINT_FINGER_UI_RADIUS: f32 = 6.0;
+/// Marker size of pivots and population fingers, in UI points.
+const PIVOT_UI_RADIUS: f32 = 3.0;
+/// Marker size of boundary points, in UI points.
+const BOUNDARY_UI_RADIUS: f32 = 1.5;
+
+/// Where on the timelines a row goes.
+#[derive(Clone, Copy)]
+enum When {
+    Static,
+    Stage(Stage),
+    Generation(usize),
+    Sim(f64),
+    StageSim(Stage, f64),
+}
+
+/// The logging state of one recording.
+pub(crate) struct Logger {
+    stream: Option<RecordingStream>,
+    error: Option<String>,
+    units: String,
+    pivots: Vec<[f32; 2]>,
+    last_sim_time: Option<f64>,
+}
+
+fn xy(v: &Vec2) -> [f32; 2] {
+    [v.x as f32, v.y as f32]
+}
+
+fn closed(points: &[Vec2]) -> Vec<[f32; 2]> {
+    let mut strip: Vec<[f32; 2]> = points.iter().map(xy).collect();
+    if let Some(&first) = strip.first() {
+        strip.push(first);
+    }
+    strip
+}
+
+fn sampled(body: &RoundedConvex) -> Vec<Vec2> {
+    body.sampled(SAMPLING_REL_ERROR * body.perimeter())
+}
+
+/// Rerun radius of a finger: scene units, or a fixed marker for point fingers.
+fn finger_radius(r: f64) -> Radius {
+    if r > 0.0 {
+        Radius::new_scene_units(r as f32)
+    } else {
+        Radius::new_ui_points(POINT_FINGER_UI_RADIUS)
+    }
+}
+
+/// `−∞` (no genome with closure) is logged as NaN: a gap in the plot.
+fn finite_or_nan(x: f64) -> f64 {
+    if x.is_finite() { x } else { f64::NAN }
+}
+
+fn fmt_opt(x: Option<f64>) -> String {
+    x.map_or_else(|| "–".into(), |v| format!("{v:.6}"))
+}
+
+impl Logger {
+    pub(crate) fn new(stream: RecordingStream) -> Self {
+        Self { stream: Some(stream), error: None, units: String::new(), pivots: Vec::new(), last_sim_time: None }
+    }
+
+    /// The first logging error, if any.
+    pub(crate) fn error(&self) -> Option<String> {
+        self.error.clone()
+    }
+
+    /// Flushes everything logged so far into the sink.
+    pub(crate) fn flush(&self) -> Result<(), String> {
+        match &self.stream {
+            Some(s) => s.flush_blocking().map_err(|e| e.to_string()),
+            None => Err("the recording stream is closed".into()),
+        }
+    }
+
+    /// Drops the stream (its threads stop; nothing more is written).
+    pub(crate) fn close(&mut self) {
+        self.stream.take();
+    }
+
+    fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
+        let Some(s) = &self.stream else { return };
+        let result = match when {
+            When::Static => s.log_static(entity, arch),
+            When::Stage(stage) => {
+                s.reset_time();
+                s.set_time_sequence(L::STAGE, stage.index());
+                s.log(entity, arch)
+            }
+            When::Generation(g) => {
+                s.reset_time();
+                s.set_time_sequence(L::GENERATION, g as i64);
+                s.log(entity, arch)
+            }
+            When::Sim(t) | When::StageSim(_, t) => {
+                if !(t.is_finite() && t >= 0.0) {
+                    self.error.get_or_insert(format!("{entity}: sim time {t} is not a duration"));
+                    return;
+                }
+                s.reset_time();
+                if let When::StageSim(stage, _) = when {
+                    s.set_time_sequence(L::STAGE, stage.index());
+                }
+                s.set_duration_secs(L::SIM_TIME, t);
+                s.log(entity, arch)
+            }
+        };
+        if let Err(e) = result {
+            self.error.get_or_insert(format!("{entity}: {e}"));
+        }
+    }
+
+    fn text(&mut self, stage: Stage, level: &str, text: String) {
+        self.emit(L::PIPELINE_LOG, When::Stage(stage), &TextLog::new(text).with_level(TextLogLevel::from(level)));
+    }
+
+    pub(crate) fn boundary(&mut self, shape: &Shape, cloud: &BoundaryCloud) {
+        self.units = shape.units.clone();
+        let outer = match &shape.outline {
+            Outline::Polygon { outer, .. } => outer.clone(),
+            Outline::Circle { .. } => shape.outer_polygon(cloud.len().max(3)),
+        };
+        let strips: Vec<Vec<[f32; 2]>> = std::iter::once(&outer).chain(shape.holes()).map(|r| closed(r)).collect();
+        self.emit(L::SHAPE_OUTLINE, When::Static, &LineStrips2D::new(strips).with_colors([OUTLINE_COLOR]));
+        let points: Vec<[f32; 2]> = cloud.points.iter().map(xy).collect();
+        self.emit(
+            L::SHAPE_BOUNDARY,
+            When::Static,
+            &Points2D::new(points.clone()).with_colors([BOUNDARY_COLOR]).with_radii([Radius::new_ui_points(BOUNDARY_UI_RADIUS)]),
+        );
+        let len = NORMAL_LENGTH_REL * bbox_diagonal(&cloud.points);
+        let vectors: Vec<[f32; 2]> = cloud.normals.iter().map(|n| xy(&(n * len))).collect();
+        self.emit(
+            L::SHAPE_NORMALS,
+            When::Static,
+            &Arrows2D::from_vectors(vectors).with_origins(points).with_colors([BOUNDARY_COLOR]),
+        );
+        self.text(
+            Stage::Boundary,
+            TextLogLevel::INFO,
+            format!(
+                "boundary of `{}`: {} points, length {:.6} {}, normals {:?}",
+                shape.name,
+                cloud.len(),
+                cloud.length(),
+                shape.units,
+                cloud.estimate
+            ),
+        );
+    }
+
+    pub(crate) fn convexify(&mut self, c: &Convexified) {
+        let hull = sampled(&c.hull);
+        self.emit(L::SHAPE_HULL, When::Static, &LineStrips2D::new([closed(&hull)]).with_colors([HULL_COLOR]));
+        self.text(
+            Stage::Convexify,
+            TextLogLevel::INFO,
+            format!(
+                "convexify: {} target, solidity {:.4}, {} simplified vertices, hull of {} vertices",
+                if c.convex { "convex" } else { "concave" },
+                c.solidity,
+                c.simplified.len(),
+                c.hull.core.len()
+            ),
+        );
+    }
+
+    pub(crate) fn pivots(&mut self, p: &Pivots) {
+        self.pivots = p.list.iter().map(|q| xy(&q.position)).collect();
+        let labels: Vec<String> = (0..p.len()).map(|i| i.to_string()).collect();
+        self.emit(
+            L::PIVOTS,
+            When::Static,
+            &Points2D::new(self.pivots.clone())
+                .with_labels(labels)
+                .with_colors([PIVOT_COLOR])
+                .with_radii([Radius::new_ui_points(PIVOT_UI_RADIUS)]),
+        );
+        self.text(
+            Stage::Pivots,
+            TextLogLevel::INFO,
+            format!("pivots: {} at step {:.6} {}, finger radius {}", p.len(), p.step, self.units, p.finger_radius),
+        );
+    }
+
+    pub(crate) fn cspace(&mut self, d: &RoundedConvex) {
+        self.emit(L::DIFFERENCE_BODY, When::Static, &LineStrips2D::new([closed(&sampled(d))]).with_colors([DIFFERENCE_BODY_COLOR]));
+        self.text(
+            Stage::Cspace,
+            TextLogLevel::INFO,
+            format!(
+                "cspace: difference body with {} core vertices, rounding radius {:.6}, perimeter {:.6} {}",
+                d.core.len(),
+                d.radius,
+                d.perimeter(),
+                self.units
+            ),
+        );
+    }
+
+    pub(crate) fn generation(&mut self, g: &GenerationReport) {
+        let when = When::Generation(g.index);
+        self.emit(L::SEARCH_BEST_MARGIN, when, &Scalars::single(finite_or_nan(g.best_margin)));
+        self.emit(L::SEARCH_MEAN_MARGIN, when, &Scalars::single(finite_or_nan(g.mean_margin)));
+        self.emit(L::SEARCH_BEST_SCATTER, when, &Scalars::single(finite_or_nan(g.best_scatter)));
+        self.emit(L::SEARCH_FINGERS, when, &Scalars::single(g.fingers as f64));
+        if self.pivots.is_empty() {
+            return;
+        }
+        let (mut positions, mut colors) = (Vec::new(), Vec::new());
+        for genome in &g.population {
+            for (k, &i) in genome.iter().enumerate() {
+                if let Some(&p) = self.pivots.get(i) {
+                    positions.push(p);
+                    colors.push(finger_color(k));
+                }
+            }
+        }
+        let points = Points2D::new(positions).with_colors(colors).with_radii([Radius::new_ui_points(PIVOT_UI_RADIUS)]);
+        self.emit(L::SEARCH_POPULATION, when, &points);
+    }
+
+    pub(crate) fn attempt(&mut self, a: &Attempt) {
+        self.text(
+            Stage::Search,
+            TextLogLevel::INFO,
+            format!(
+                "attempt with {} fingers: gmax {}, τ {}, {}",
+                a.fingers,
+                fmt_opt(a.global_max),
+                fmt_opt(a.threshold.map(|t| t.tau)),
+                if a.accepted { "accepted" } else { "rejected" }
+            ),
+        );
+    }
+
+    pub(crate) fn plan(&mut self, g: &PlanGeometry, summary: &str) {
+        let when = When::Stage(Stage::Plan);
+        let n = g.fingers.len();
+        for (k, region) in g.cc.iter().enumerate() {
+            let strips: Vec<Vec<[f32; 2]>> = if region.len() >= 2 { vec![closed(region)] } else { Vec::new() };
+            self.emit(&cc_entity(k), when, &LineStrips2D::new(strips).with_colors([finger_color(k)]));
+        }
+        let segments: Vec<Vec<[f32; 2]>> = g.segments.iter().map(|(a, b)| vec![xy(a), xy(b)]).collect();
+        let labels: Vec<String> = g.evaluation.finger_margins.iter().enumerate().map(|(k, m)| format!("a_{k} = {m:.4}")).collect();
+        let colors: Vec<[u8; 4]> = (0..n).map(finger_color).collect();
+        self.emit(L::MARGIN_SEGMENTS, when, &LineStrips2D::new(segments).with_colors(colors.clone()).with_labels(labels));
+        let fingers: Vec<[f32; 2]> = g.fingers.iter().map(xy).collect();
+        let names: Vec<String> = (0..n).map(|k| k.to_string()).collect();
+        self.emit(
+            L::PLAN_FINGERS,
+            when,
+            &Points2D::new(fingers).with_radii([finger_radius(g.finger_radius)]).with_colors(colors).with_labels(names),
+        );
+        self.emit(L::PLAN_SUMMARY, when, &TextDocument::from_markdown(summary));
+        self.text(
+            Stage::Plan,
+            TextLogLevel::INFO,
+            format!("plan: {n} fingers, margin b = {} {}, scatter {:.6}", fmt_opt(g.evaluation.margin), self.units, g.evaluation.scatter),
+        );
+    }
+
+    pub(crate) fn no_cage(&mut self, summary: &str) {
+        self.emit(L::PLAN_SUMMARY, When::Stage(Stage::Plan), &TextDocument::from_markdown(summary));
+        self.text(Stage::Plan, TextLogLevel::WARN, "plan: no cage found".into());
+    }
+
+    pub(crate) fn replay_frame(&mut self, f: &ReplayFrame) {
+        let when = When::Sim(f.time);
+        self.emit(L::SIM_OBJECT, when, &LineStrips2D::new([closed(&f.object)]).with_colors([OUTLINE_COLOR]));
+        let fingers: Vec<[f32; 2]> = f.fingers.iter().map(xy).collect();
+        let colors: Vec<[u8; 4]> = (0..f.fingers.len()).map(finger_color).collect();
+        self.emit(L::SIM_FINGERS, when, &Points2D::new(fingers).with_radii([finger_radius(f.finger_radius)]).with_colors(colors));
+        self.last_sim_time = Some(self.last_sim_time.map_or(f.time, |t| t.max(f.time)));
+    }
+
+    pub(crate) fn replay_verdict(&mut self, verdict: &str) {
+        let when = When::StageSim(Stage::Replay, self.last_sim_time.unwrap_or(0.0));
+        self.emit(L::SIM_VERDICT, when, &TextLog::new(verdict).with_level(TextLogLevel::from(TextLogLevel::INFO)));
+    }
+}
+
+fn bbox_diagonal(points: &[Vec2]) -> f64 {
+    let Some(first) = points.first() else { return 0.0 };
+    let (lo, hi) = points.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    (hi - lo).norm()
+}

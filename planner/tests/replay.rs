@@ -1,0 +1,270 @@
+//! Physics replay (issue 5): ω = 0 immobilises every Table 2 target; seeds give bit-identical
+//! replays; bad configurations escape; loose cages (large ω) escape under probes while tight
+//! ones hold; the recorder sees every frame; the experiments' bookkeeping is consistent.
+
+use caging_planner::input::{builtin, Shape};
+use caging_planner::plan::{plan, PlanParams, PlanReport};
+use caging_planner::record::{Recorder, ReplayFrame};
+use caging_planner::replay::experiment::{resolution, table2_on, ResolutionParams, Table2Params};
+use caging_planner::replay::{
+    replay, replay_setup, replay_trials, FingerTarget, PerceptionError, ProbeParams, ReplayError, ReplayOutcome,
+    ReplayParams, ReplaySetup,
+};
+use caging_planner::Vec2;
+
+fn v(x: f64, y: f64) -> Vec2 {
+    Vec2::new(x, y)
+}
+
+fn planned(shape: &Shape, r: f64) -> PlanReport {
+    plan(shape, &PlanParams { finger_radius: r, ..PlanParams::default() }).unwrap()
+}
+
+fn quiet(omega: f64) -> ReplayParams {
+    ReplayParams { omega, probes: ProbeParams::none(), error: PerceptionError::none(), ..ReplayParams::default() }
+}
+
+fn targets() -> Vec<Shape> {
+    vec![builtin::rectangle(), builtin::cylinder(), builtin::polygon()]
+}
+
+#[test]
+fn omega_zero_without_error_immobilises_every_table2_target() {
+    for shape in targets() {
+        let report = planned(&shape, 0.01);
+        let r = replay(&report, &quiet(0.0), &mut ()).unwrap();
+        assert!(matches!(r.outcome, ReplayOutcome::Immobilised { .. }), "{}: {}", shape.name, r.outcome);
+        assert!(r.outcome.displacement() < 1e-3, "{}: {}", shape.name, r.outcome);
+        assert!(r.in_contact.iter().all(|&c| c));
+        assert!(r.shifted_fingers.is_empty(), "{}: fingers start at contact, not inside", shape.name);
+    }
+}
+
+#[test]
+fn small_omega_contracts_onto_the_object_and_immobilises_it() {
+    for shape in targets() {
+        let report = planned(&shape, 0.01);
+        let r = replay(&report, &quiet(0.125), &mut ()).unwrap();
+        assert!(matches!(r.outcome, ReplayOutcome::Immobilised { .. }), "{}: {}", shape.name, r.outcome);
+        let b = report.plan().unwrap().margin;
+        // Every finger started ω·b outside its contact position and closed onto it.
+        for (k, f) in report.plan().unwrap().fingers.iter().enumerate() {
+            let start = f.contact + f.normal * (0.01 + 0.125 * b);
+            assert!((r.fingers_start[k] - start).norm() < 1e-12);
+            assert!((r.fingers_final[k] - (f.contact + f.normal * 0.01)).norm() < 2e-3, "{}: finger {k}", shape.name);
+        }
+    }
+}
+
+#[test]
+fn same_seed_gives_bit_identical_final_poses_and_different_seeds_differ() {
+    let report = planned(&builtin::polygon(), 0.01);
+    let params = ReplayParams { omega: 0.25, error: PerceptionError::table2(), seed: 42, ..ReplayParams::default() };
+    let a = replay(&report, &params, &mut ()).unwrap();
+    let b = replay(&report, &params, &mut ()).unwrap();
+    assert_eq!(a.final_pose.0.x.to_bits(), b.final_pose.0.x.to_bits());
+    assert_eq!(a.final_pose.0.y.to_bits(), b.final_pose.0.y.to_bits());
+    assert_eq!(a.final_pose.1.to_bits(), b.final_pose.1.to_bits());
+    assert_eq!(a.steps, b.steps);
+    assert_eq!(a.frames, b.frames);
+    let c = replay(&report, &ReplayParams { seed: 43, ..params }, &mut ()).unwrap();
+    assert_ne!(a.final_pose.0.x.to_bits(), c.final_pose.0.x.to_bits());
+}
+
+#[test]
+fn parallel_trials_do_not_depend_on_the_thread_count() {
+    let setup = ReplaySetup::from_report(&planned(&builtin::rectangle(), 0.01)).unwrap();
+    let params = ReplayParams { omega: 0.5, error: PerceptionError::table2(), seed: 7, ..ReplayParams::default() };
+    let one = replay_trials(&setup, &params, 6, 1).unwrap();
+    let two = replay_trials(&setup, &params, 6, 2).unwrap();
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.final_pose.0.x.to_bits(), b.final_pose.0.x.to_bits());
+        assert_eq!(a.final_pose.1.to_bits(), b.final_pose.1.to_bits());
+        assert_eq!(a.outcome, b.outcome);
+    }
+}
+
+#[test]
+fn all_fingers_on_one_side_escape() {
+    // Three fingers on the bottom side of the square: no closure, nothing stops an upward push.
+    let shape = builtin::rectangle();
+    let fingers = [-0.03, 0.0, 0.03].map(|x| FingerTarget { contact: v(x, -0.05), normal: v(0.0, -1.0) }).to_vec();
+    let setup = ReplaySetup { shape, fingers, margin: 0.02 };
+    let r = replay_setup(&setup, &ReplayParams { omega: 0.0, ..ReplayParams::default() }, &mut ()).unwrap();
+    assert!(r.outcome.escaped(), "{}", r.outcome);
+}
+
+#[test]
+fn three_fingers_around_one_corner_let_the_square_go() {
+    // Two fingers on the right side, one on the top: the square slides out to the lower left.
+    let shape = builtin::rectangle();
+    let fingers = vec![
+        FingerTarget { contact: v(0.05, 0.0), normal: v(1.0, 0.0) },
+        FingerTarget { contact: v(0.05, 0.04), normal: v(1.0, 0.0) },
+        FingerTarget { contact: v(0.0, 0.05), normal: v(0.0, 1.0) },
+    ];
+    let setup = ReplaySetup { shape, fingers, margin: 0.02 };
+    let escaped = replay_trials(&setup, &ReplayParams { omega: 0.0, ..ReplayParams::default() }, 8, 2)
+        .unwrap()
+        .iter()
+        .filter(|r| r.outcome.escaped())
+        .count();
+    assert!(escaped >= 1, "probes in many directions find the open side");
+}
+
+#[test]
+fn a_loose_cage_escapes_and_a_tight_one_holds_under_the_same_probes() {
+    // Four fingers at the square's side midpoints. Far out (0.059 m beyond contact) the gap
+    // between neighbours is wider than the square's diagonal; at ω·b = 1/10 of b it is not.
+    let shape = builtin::rectangle();
+    let fingers = [v(1.0, 0.0), v(0.0, 1.0), v(-1.0, 0.0), v(0.0, -1.0)]
+        .map(|n| FingerTarget { contact: n * 0.05, normal: n })
+        .to_vec();
+    let loose = ReplaySetup { shape: shape.clone(), fingers: fingers.clone(), margin: 0.06 };
+    let params = ReplayParams { omega: 0.99, ..ReplayParams::default() };
+    let out = replay_trials(&loose, &params, 10, 2).unwrap();
+    assert!(out.iter().any(|r| r.outcome.escaped()), "a gap wider than the square's side lets it out");
+    let tight = ReplaySetup { shape, fingers, margin: 0.06 };
+    let out = replay_trials(&tight, &ReplayParams { omega: 0.1, ..params }, 10, 2).unwrap();
+    assert!(out.iter().all(|r| !r.outcome.escaped()));
+}
+
+#[derive(Default)]
+struct Collect {
+    frames: Vec<ReplayFrame>,
+    verdicts: Vec<String>,
+}
+
+impl Recorder for Collect {
+    fn replay_frame(&mut self, f: &ReplayFrame) {
+        self.frames.push(f.clone());
+    }
+    fn replay_verdict(&mut self, v: &str) {
+        self.verdicts.push(v.to_string());
+    }
+}
+
+#[test]
+fn the_recorder_gets_every_kept_frame_and_the_verdict() {
+    let report = planned(&builtin::cylinder(), 0.01);
+    let mut rec = Collect::default();
+    let r = replay(&report, &ReplayParams::default(), &mut rec).unwrap();
+    assert_eq!(rec.frames, r.frames);
+    assert!(r.frames.len() > 10);
+    assert!(r.frames.windows(2).all(|w| w[0].time < w[1].time));
+    assert_eq!(r.frames.last().unwrap().time, r.sim_time);
+    assert_eq!(rec.verdicts.len(), 1);
+    assert!(rec.verdicts[0].starts_with(r.outcome.name()), "{}", rec.verdicts[0]);
+    // The object outline of the first frame is the cylinder at its true pose.
+    for p in &r.frames[0].object {
+        assert!((p.norm() - 0.05).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn perception_error_moves_the_true_object_within_its_bounds() {
+    let report = planned(&builtin::rectangle(), 0.01);
+    let error = PerceptionError { max_translation: 0.004, max_rotation: 0.05, max_scale: 0.02 };
+    for seed in 0..10 {
+        let r = replay(&report, &ReplayParams { error: error.clone(), seed, ..quiet(0.25) }, &mut ()).unwrap();
+        let d = &r.disturbance;
+        assert!(d.translation.norm() <= 0.004 && d.rotation.abs() <= 0.05 && d.scale.abs() <= 0.02);
+        assert!((r.initial_pose.0 - d.translation).norm() < 1e-15, "the square's centroid is the origin");
+        assert!(!r.outcome.escaped(), "seed {seed}: {}", r.outcome);
+    }
+}
+
+#[test]
+fn a_finger_whose_start_is_inside_the_true_object_starts_at_first_contact() {
+    let shape = builtin::rectangle();
+    let fingers = [v(1.0, 0.0), v(0.0, 1.0), v(-1.0, 0.0), v(0.0, -1.0)]
+        .map(|n| FingerTarget { contact: n * 0.05, normal: n })
+        .to_vec();
+    let setup = ReplaySetup { shape, fingers, margin: 0.06 };
+    // The true square is 10 % larger: every finger's planned start (0.6 mm out) is inside it.
+    let params = ReplayParams {
+        omega: 0.01,
+        error: PerceptionError { max_scale: 0.1, ..PerceptionError::none() },
+        ..quiet(0.01)
+    };
+    let r = (0..20).map(|seed| replay_setup(&setup, &ReplayParams { seed, ..params.clone() }, &mut ()).unwrap())
+        .find(|r| r.disturbance.scale > 0.05)
+        .expect("a seed with a larger object");
+    assert_eq!(r.shifted_fingers, vec![0, 1, 2, 3]);
+    let half = 0.05 * (1.0 + r.disturbance.scale);
+    for p in &r.fingers_start {
+        let gap = p.x.abs().max(p.y.abs()) - half - 0.01;
+        assert!(gap >= 0.0 && gap < 6e-4, "placed at first contact: gap {gap}");
+    }
+    assert!(!r.outcome.escaped());
+}
+
+#[test]
+fn concave_objects_get_a_compound_body_that_cages_like_the_outline() {
+    // An L shape: its pocket must not be filled in (a finger in the pocket touches the inner corner).
+    let l = Shape::polygon("L", "m", vec![v(0., 0.), v(0.1, 0.), v(0.1, 0.04), v(0.04, 0.04), v(0.04, 0.1), v(0., 0.1)]).unwrap();
+    let fingers = vec![
+        FingerTarget { contact: v(0.05, 0.0), normal: v(0.0, -1.0) },
+        FingerTarget { contact: v(0.07, 0.04), normal: v(0.0, 1.0) },
+        FingerTarget { contact: v(0.04, 0.07), normal: v(1.0, 0.0) },
+        FingerTarget { contact: v(0.0, 0.05), normal: v(-1.0, 0.0) },
+    ];
+    let setup = ReplaySetup { shape: l, fingers, margin: 0.02 };
+    let r = replay_setup(&setup, &quiet(0.5), &mut ()).unwrap();
+    assert!(matches!(r.outcome, ReplayOutcome::Immobilised { .. }), "{}", r.outcome);
+    // The pocket fingers reached their contacts: the body is not the convex hull.
+    assert!((r.fingers_final[1] - v(0.07, 0.05)).norm() < 1e-3, "{:?}", r.fingers_final[1]);
+    assert!((r.fingers_final[2] - v(0.05, 0.07)).norm() < 1e-3, "{:?}", r.fingers_final[2]);
+}
+
+#[test]
+fn bad_parameters_and_missing_plans_are_typed_errors() {
+    let report = planned(&builtin::rectangle(), 0.01);
+    for bad in [
+        ReplayParams { finger_radius: 0.0, ..ReplayParams::default() },
+        ReplayParams { omega: 1.0, ..ReplayParams::default() },
+        ReplayParams { dt: f64::NAN, ..ReplayParams::default() },
+        ReplayParams { error: PerceptionError { max_translation: -1.0, ..PerceptionError::none() }, ..ReplayParams::default() },
+    ] {
+        assert!(matches!(replay(&report, &bad, &mut ()), Err(ReplayError::Params(_))));
+    }
+    // A plan with only 3 fingers required and no 4-finger fallback on a square: no cage.
+    let none = plan(&builtin::rectangle(), &PlanParams { max_fingers: 3, ..PlanParams::default() }).unwrap();
+    if none.plan().is_none() {
+        assert_eq!(replay(&none, &ReplayParams::default(), &mut ()).unwrap_err(), ReplayError::NoPlan);
+    }
+}
+
+#[test]
+fn table2_success_never_falls_as_omega_shrinks() {
+    let params = Table2Params { trials: 6, threads: 2, ..Table2Params::default() };
+    let rows = table2_on(&targets(), &params).unwrap();
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        assert_eq!(row.cells.len(), 5);
+        for w in row.cells.windows(2) {
+            assert!(w[1].tally.success_rate() >= w[0].tally.success_rate(), "{}: {:?}", row.target, row.cells);
+        }
+        let last = &row.cells[4].tally;
+        assert!(last.pass(), "{} at ω = 1/10: {:?}", row.target, last);
+        assert_eq!(last.trials, 6);
+        assert_eq!(last.escaped + last.immobilised + last.stalled, 6);
+    }
+}
+
+#[test]
+fn resolution_rows_count_their_trials_and_fine_resolutions_succeed() {
+    let params = ResolutionParams { px_per_cm: vec![1.0, 10.0], trials: 4, threads: 2, ..ResolutionParams::default() };
+    let rows = resolution(&builtin::polygon(), &params).unwrap();
+    assert_eq!(rows.len(), 2);
+    assert!(rows[1].boundary_points > 5.0 * rows[0].boundary_points);
+    for r in &rows {
+        let t = &r.tally;
+        assert_eq!(t.trials, 4);
+        assert_eq!(t.escaped + t.immobilised + t.stalled + t.unplanned, 4);
+    }
+    assert!(rows[1].tally.pass(), "{:?}", rows[1]);
+    let px = Shape::polygon("p", "px", builtin::polygon().outer_polygon(0)).unwrap();
+    assert!(matches!(resolution(&px, &params), Err(ReplayError::Params(_))));
+}
+
