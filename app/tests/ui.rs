@@ -22,7 +22,8 @@ fn harness(stage: ViewStage, wgpu: bool) -> Harness<'static, ViewerApp> {
     // Every test here renders with wgpu's GL backend (llvmpipe through EGL on CI).
     GL.call_once(|| std::env::set_var("WGPU_BACKEND", "gl"));
     let settings = Settings { stage, ..Settings::default() };
-    let app = ViewerApp::new(settings, None);
+    let mut app = ViewerApp::new(settings, None);
+    app.session.show_timings = false;
     let builder = Harness::builder().with_size(egui::vec2(SIZE[0], SIZE[1]));
     let builder = if wgpu { builder.wgpu() } else { builder };
     let mut h = builder.build_eframe(|_cc| app);
@@ -55,7 +56,7 @@ fn stepper_visits_every_stage() {
     }
     h.get_by_label("< back").click();
     h.run_steps(2);
-    assert_eq!(h.state().settings.stage, ViewStage::Search);
+    assert_eq!(h.state().settings.stage, ViewStage::Plan);
     h.get_by_label("boundary").click();
     h.run_steps(2);
     assert_eq!(h.state().settings.stage, ViewStage::Boundary);
@@ -85,6 +86,110 @@ fn dragging_a_finger_changes_the_margin() {
         None => drop(h.get_by_label_contains("shown margin: none (no closure)")),
     }
     h.get_by_label_contains(&format!("plan margin b = {before:.6} m"));
+}
+
+#[test]
+fn replay_runs_off_the_ui_thread_and_shows_its_verdict() {
+    let mut h = harness(ViewStage::Replay, false);
+    h.get_by_label("Run replay").click();
+    h.run_steps(2);
+    let start = std::time::Instant::now();
+    while h.state().busy() {
+        assert!(start.elapsed().as_secs() < 300, "replay did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    h.run_steps(2);
+    let run = h.state().session.replay.clone().expect("a replay").expect("the replay ran");
+    h.get_by_label_contains(&format!("verdict: {}", run.result.outcome.name()));
+    // Scrub to the middle: the shown time follows.
+    let mid = run.result.frames[run.result.frames.len() / 2].time;
+    h.state_mut().queue(Command::ScrubReplay(mid));
+    h.run_steps(2);
+    assert_eq!(h.state().session.replay_time, mid);
+}
+
+#[test]
+fn ga_generations_drive_the_slider_and_the_plot() {
+    let mut settings = Settings { stage: ViewStage::Search, ..Settings::default() };
+    settings.params.solver = caging_planner::search::SolverKind::Ga;
+    let app = ViewerApp::new(settings, None);
+    let n = app.session.analysis.as_ref().unwrap().generations.len();
+    assert!(n > 1, "the GA reported its generations");
+    let mut h = Harness::builder().with_size(egui::vec2(SIZE[0], SIZE[1])).build_eframe(|_cc| app);
+    h.run_steps(3);
+    h.get_by_label("GA generations");
+    h.state_mut().queue(Command::SetGeneration(0));
+    h.run_steps(2);
+    assert_eq!(h.state().session.generation, 0);
+    let g0 = &h.state().session.analysis.as_ref().unwrap().generations[0];
+    h.get_by_label_contains(&format!("best margin {:.6}", g0.best_margin));
+    // Playing advances the generation.
+    h.state_mut().queue(Command::TogglePlay);
+    h.run_steps(30);
+    assert!(h.state().session.generation > 0);
+}
+
+#[test]
+fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
+    let mut h = harness(ViewStage::Search, false);
+    let before = h.state().session.analysis.as_ref().unwrap().report.solver;
+    h.state_mut().settings.params.solver = caging_planner::search::SolverKind::Ga;
+    h.key_press(egui::Key::R);
+    h.run_steps(1);
+    assert!(h.state().busy(), "the GA plans off the UI thread");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().busy());
+    h.get_by_label_contains("planning cancelled");
+    assert_eq!(h.state().session.analysis.as_ref().unwrap().report.solver, before, "the previous plan stays");
+    // Re-plan again and wait: the GA's generations arrive.
+    h.key_press(egui::Key::R);
+    h.run_steps(1);
+    let start = std::time::Instant::now();
+    while h.state().busy() {
+        assert!(start.elapsed().as_secs() < 300, "the GA did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    let a = h.state().session.analysis.as_ref().unwrap();
+    assert_eq!(a.report.solver, caging_planner::search::SolverKind::Ga);
+    assert!(!a.generations.is_empty());
+}
+
+#[test]
+fn clicking_a_candidate_row_shows_that_set() {
+    let mut h = harness(ViewStage::Search, false);
+    let rows = h.state().session.analysis.as_ref().unwrap().candidates.clone().unwrap();
+    assert!(rows.len() > 3);
+    h.get_by_label(&format!("{:?}", rows[2].fingers)).click();
+    h.run_steps(2);
+    let f = h.state().session.fingers.as_ref().unwrap();
+    assert_eq!(f.source, FingerSource::Candidate(2));
+    assert_eq!(h.state().settings.stage, ViewStage::Plan);
+    let m = f.geometry.evaluation.margin.unwrap();
+    assert!((m - rows[2].margin).abs() < 1e-12, "the planner's margin of the shown set");
+    h.get_by_label_contains(&format!("shown margin b = {m:.6} m"));
+}
+
+#[test]
+fn the_file_dialog_opens_a_typed_path() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/rectangle.json");
+    if !path.exists() {
+        return; // the assets are the lead's; the built-in list is tested elsewhere
+    }
+    let mut h = harness(ViewStage::Plan, false);
+    h.get_by_label("Open file…").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").focus();
+    h.run_steps(1);
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").type_text(path.to_str().unwrap());
+    h.run_steps(1);
+    h.get_by_label("Open").click();
+    h.run_steps(3);
+    assert_eq!(h.state().session.source, caging_app::viewer::ShapeSource::File(path.clone()));
+    assert!(h.state().session.analysis.is_some());
+    h.get_by_label_contains("opened rectangle.json");
 }
 
 /// A file dropped on the window, as the native integration reports it.
@@ -147,6 +252,24 @@ fn recording_export_reads_back() {
     for e in ["shape/outline", "pivots", "cspace/difference_body", "plan/fingers", "plan/summary"] {
         assert!(entities.contains(e), "{e} missing from {entities:?}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn canvas_png_export_writes_the_canvas() {
+    let dir = std::env::temp_dir().join(format!("caging-ui-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("polygon.png");
+    let mut h = harness(ViewStage::Plan, true);
+    h.state_mut().queue(Command::Export(ExportKind::CanvasPng, path.clone()));
+    h.run_steps(4);
+    let (rect, _) = h.state().canvas.last.unwrap();
+    let img = image::open(&path).expect("the canvas PNG").to_rgba8();
+    // The capture has the canvas size of its frame; the status line shown afterwards takes a
+    // few pixels of height.
+    assert_eq!(img.width(), rect.width().round() as u32);
+    assert!((img.height() as f32 - rect.height()).abs() <= 12.0, "{} vs {}", img.height(), rect.height());
+    h.get_by_label_contains("wrote");
     std::fs::remove_dir_all(&dir).ok();
 }
 

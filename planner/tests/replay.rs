@@ -7,7 +7,7 @@ use caging_planner::plan::{plan, PlanParams, PlanReport};
 use caging_planner::record::{Recorder, ReplayFrame};
 use caging_planner::replay::experiment::{resolution, table2_on, ResolutionParams, Table2Params};
 use caging_planner::replay::{
-    replay, replay_setup, replay_trials, FingerTarget, PerceptionError, ProbeParams, ReplayError, ReplayOutcome,
+    replay, replay_setup, replay_trials, replay_with_disturbance, Disturbance, FingerTarget, Probe, PerceptionError, ProbeParams, ReplayError, ReplayOutcome,
     ReplayParams, ReplaySetup,
 };
 use caging_planner::Vec2;
@@ -268,3 +268,32 @@ fn resolution_rows_count_their_trials_and_fine_resolutions_succeed() {
     assert!(matches!(resolution(&px, &params), Err(ReplayError::Params(_))));
 }
 
+
+
+#[test]
+fn the_square_at_omega_one_half_is_caged_in_translation_but_not_in_rotation() {
+    // Table 2's rectangle with its planned 4 fingers at ω = 1/2: the fingers start 0.03 m out,
+    // the pair slacks stay positive (a translational cage), yet the square turned by 45° slides
+    // out diagonally between two fingers (gap 0.107 m > side 0.1 m). The same push without the
+    // turn is stopped. Random probes rarely find this ±4° path; this scripted one does.
+    let report = planned(&builtin::rectangle(), 0.01);
+    let setup = ReplaySetup::from_report(&report).unwrap();
+    assert_eq!(setup.fingers.len(), 4);
+    let fingers = &report.plan().unwrap().fingers;
+    let diagonal = (fingers[0].normal + fingers[1].normal).normalize();
+    let push = |rotation: f64| Disturbance {
+        translation: Vec2::zeros(),
+        rotation,
+        scale: 0.0,
+        probes: vec![Probe { time: 0.0, duration: 0.0, velocity: diagonal * 0.3, spin: 0.0 }],
+    };
+    let params = ReplayParams { omega: 0.5, ..ReplayParams::default() };
+    let turned = replay_with_disturbance(&setup, &params, &push(std::f64::consts::FRAC_PI_4), &mut ()).unwrap();
+    assert!(turned.outcome.escaped(), "{}", turned.outcome);
+    assert!(turned.shifted_fingers.is_empty());
+    let straight = replay_with_disturbance(&setup, &params, &push(0.0), &mut ()).unwrap();
+    assert!(!straight.outcome.escaped(), "{}", straight.outcome);
+    // At ω = 1/4 the turned square does not even fit between the fingers' start positions.
+    let tight = replay_with_disturbance(&setup, &ReplayParams { omega: 0.25, ..params }, &push(0.0), &mut ()).unwrap();
+    assert!(!tight.outcome.escaped(), "{}", tight.outcome);
+}

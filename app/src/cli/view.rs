@@ -15,9 +15,12 @@ pub struct ViewArgs {
     /// Render one frame to this PNG and exit (offscreen; no display needed).
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
-    /// Pipeline stage to show (boundary, pivots, hull, cspace, search, plan).
+    /// Pipeline stage to show (boundary, pivots, hull, cspace, search, plan, replay).
     #[arg(long)]
     pub stage: Option<String>,
+    /// Show wall times in the screenshot (off by default so pictures are reproducible).
+    #[arg(long)]
+    pub timings: bool,
     /// Screenshot size in points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1360x860")]
     pub size: String,
@@ -34,16 +37,13 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
     };
     let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
     let Some(path) = args.screenshot else {
-        if stage.is_some() {
-            return Err(CliError::input("--stage needs --screenshot"));
-        }
-        crate::viewer::open(Some(PathBuf::from(args.shape))).map_err(CliError::failure)?;
+        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage).map_err(CliError::failure)?;
         return Ok(EXIT_OK);
     };
     // Validate the shape first so a bad file exits 2 like the other subcommands.
     source.load().map_err(CliError::input)?;
     let size = parse_size(&args.size)?;
-    let req = ScreenshotRequest { source, stage: stage.unwrap_or(ViewStage::Plan), path: path.clone(), size };
+    let req = ScreenshotRequest { source, stage: stage.unwrap_or(ViewStage::Plan), path: path.clone(), size, show_timings: args.timings };
     screenshot(&req).map_err(CliError::failure)?;
     writeln!(out, "wrote {}", path.display())?;
     Ok(EXIT_OK)

@@ -8,6 +8,7 @@ use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
 use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
 use super::state::Settings;
+use super::replay::{self, ReplayRun};
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
 use super::worker::Job;
@@ -25,6 +26,9 @@ pub struct Status {
     pub error: bool,
 }
 
+/// The outcome of an export finished off the frame (the canvas PNG).
+type ExportResult = Result<PathBuf, String>;
+
 /// The viewer.
 pub struct ViewerApp {
     /// Persisted settings.
@@ -36,6 +40,8 @@ pub struct ViewerApp {
     /// Last status message.
     pub status: Option<Status>,
     job: Option<(u64, Job<Result<Analysis, String>>)>,
+    replay_job: Option<(u64, Job<Result<ReplayRun, String>>)>,
+    replay_playing: bool,
     serial: u64,
     dirty: bool,
     playing: bool,
@@ -44,7 +50,7 @@ pub struct ViewerApp {
     dialog: FileDialog,
     export_folder: String,
     pending: Vec<Command>,
-    screenshots: (mpsc::Sender<Result<PathBuf, String>>, mpsc::Receiver<Result<PathBuf, String>>),
+    screenshots: (mpsc::Sender<ExportResult>, mpsc::Receiver<ExportResult>),
     rerun: Option<PathBuf>,
 }
 
@@ -52,6 +58,11 @@ impl ViewerApp {
     /// A viewer with `settings` on `source` (the settings' shape when `None`). A shape that fails
     /// to load leaves the built-in polygon loaded and the error in the status bar.
     pub fn new(settings: Settings, source: Option<ShapeSource>) -> Self {
+        Self::build(settings, source, None)
+    }
+
+    /// As [`Self::new`]; with `ctx`, a slow first plan (GA, many pivots) runs in the background.
+    fn build(settings: Settings, source: Option<ShapeSource>, ctx: Option<&egui::Context>) -> Self {
         let source = source.unwrap_or_else(|| settings.shape.clone());
         let (session, status) = match source.load() {
             Ok(shape) => (Session::new(source, shape), None),
@@ -66,6 +77,8 @@ impl ViewerApp {
             canvas: CanvasView::default(),
             status,
             job: None,
+            replay_job: None,
+            replay_playing: false,
             serial: 0,
             dirty: false,
             playing: false,
@@ -78,14 +91,14 @@ impl ViewerApp {
             rerun: export::rerun_on_path(),
         };
         app.settings.shape = app.session.source.clone();
-        app.replan(None);
+        app.replan(ctx);
         app
     }
 
     /// The app eframe creates: settings from storage, `path` (a file or built-in name) if given.
     pub fn from_creation_context(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> Self {
         let settings: Settings = cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).unwrap_or_default();
-        Self::new(settings, path.map(|p| ShapeSource::from_arg(&p)))
+        Self::build(settings, path.map(|p| ShapeSource::from_arg(&p)), Some(&cc.egui_ctx))
     }
 
     /// Queues a command (as a panel would); it is applied at the end of the next frame.
@@ -95,7 +108,7 @@ impl ViewerApp {
 
     /// Whether a background job is running.
     pub fn busy(&self) -> bool {
-        self.job.is_some()
+        self.job.is_some() || self.replay_job.is_some()
     }
 
     /// Plans the session's shape: on the UI thread when quick, else as a background job.
@@ -121,13 +134,51 @@ impl ViewerApp {
     }
 
     fn poll_job(&mut self) {
-        let Some((serial, job)) = &self.job else { return };
-        if let Some(result) = job.poll() {
-            if *serial == self.serial {
-                self.session.install(result);
+        if let Some((serial, job)) = &self.job {
+            if let Some(result) = job.poll() {
+                if *serial == self.serial {
+                    self.session.install(result);
+                }
+                self.job = None;
             }
-            self.job = None;
         }
+        if let Some((serial, job)) = &self.replay_job {
+            if let Some(result) = job.poll() {
+                if *serial == self.serial {
+                    self.session.replay_time = 0.0;
+                    self.replay_playing = result.is_ok();
+                    self.session.replay = Some(result);
+                }
+                self.replay_job = None;
+            }
+        }
+    }
+
+    fn run_replay(&mut self, ctx: Option<&egui::Context>) {
+        let (shape, params, controls) = (self.session.shape.clone(), self.settings.params.to_params(), self.settings.replay.clone());
+        self.session.replay = None;
+        self.replay_playing = false;
+        match ctx {
+            Some(ctx) => {
+                let job = Job::spawn("replaying", 0, ctx, move |_tick| replay::run(&shape, &params, &controls));
+                self.replay_job = Some((self.serial, job));
+            }
+            None => self.session.replay = Some(replay::run(&shape, &params, &controls)),
+        }
+    }
+
+    fn advance_replay(&mut self, ctx: &egui::Context) {
+        if !self.replay_playing {
+            return;
+        }
+        let Some(Ok(run)) = &self.session.replay else { return self.replay_playing = false };
+        let end = run.result.frames.last().map_or(0.0, |f| f.time);
+        self.session.replay_time += f64::from(ctx.input(|i| i.stable_dt) * self.settings.replay.speed);
+        if self.session.replay_time >= end {
+            self.session.replay_time = end;
+            self.replay_playing = false;
+        }
+        ctx.request_repaint();
     }
 
     fn open(&mut self, source: ShapeSource, ctx: Option<&egui::Context>) {
@@ -143,7 +194,9 @@ impl ViewerApp {
         if let ShapeSource::File(p) = &source {
             self.settings.last_folder = p.parent().map(PathBuf::from);
         }
+        let show_timings = self.session.show_timings;
         self.session = Session::new(source, shape);
+        self.session.show_timings = show_timings;
         self.canvas.refit();
         self.replan(ctx);
     }
@@ -175,12 +228,30 @@ impl ViewerApp {
             }
             Command::SetGeneration(g) => self.session.generation = g,
             Command::TogglePlay => self.toggle_play(),
+            Command::RunReplay => self.run_replay(ctx),
+            Command::ToggleReplay => {
+                if let Some(Ok(run)) = &self.session.replay {
+                    let end = run.result.frames.last().map_or(0.0, |f| f.time);
+                    if !self.replay_playing && self.session.replay_time >= end {
+                        self.session.replay_time = 0.0;
+                    }
+                    self.replay_playing = !self.replay_playing;
+                }
+            }
+            Command::ScrubReplay(t) => {
+                self.session.replay_time = t;
+                self.replay_playing = false;
+            }
             Command::Export(kind, path) => self.export(kind, path, ctx),
             Command::OpenInRerun => self.open_in_rerun(),
             Command::CancelJob => {
                 if let Some((_, job)) = self.job.take() {
                     job.cancel();
                     self.info("planning cancelled; the previous plan stays".into());
+                }
+                if let Some((_, job)) = self.replay_job.take() {
+                    job.cancel();
+                    self.info("replay cancelled".into());
                 }
             }
             Command::OpenFileDialog => self.dialog.show_at(self.settings.last_folder.as_deref()),
@@ -272,7 +343,8 @@ impl ViewerApp {
                 self.pending.push(Command::Step(-1));
             }
             if i.key_pressed(egui::Key::Space) {
-                self.pending.push(Command::TogglePlay);
+                let replay = self.settings.stage == ViewStage::Replay;
+                self.pending.push(if replay { Command::ToggleReplay } else { Command::TogglePlay });
             }
             if i.key_pressed(egui::Key::R) {
                 self.pending.push(Command::Replan);
@@ -309,14 +381,16 @@ impl ViewerApp {
 
     fn status_bar(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         ui.horizontal(|ui| {
-            if let Some((_, job)) = &self.job {
+            let plan = self.job.as_ref().map(|(_, j)| (j.label.clone(), j.fraction(), format!("{} generations · {:.1} s", j.ticks(), j.elapsed())));
+            let replay = self.replay_job.as_ref().map(|(_, j)| (j.label.clone(), j.fraction(), format!("{:.1} s", j.elapsed())));
+            if let Some((label, fraction, detail)) = plan.or(replay) {
                 ui.spinner();
-                let bar = match job.fraction() {
+                let bar = match fraction {
                     Some(f) => egui::ProgressBar::new(f).show_percentage(),
                     None => egui::ProgressBar::new(0.0).animate(true),
                 };
                 ui.add(bar.desired_width(200.0));
-                ui.label(format!("{} · {} generations · {:.1} s", job.label, job.ticks(), job.elapsed()));
+                ui.label(format!("{label} · {detail}"));
                 if ui.button("Cancel (Esc)").clicked() {
                     commands.push(Command::CancelJob);
                 }
@@ -342,6 +416,7 @@ impl ViewerApp {
         self.dropped_files(&ctx);
         self.shortcuts(&ctx);
         self.advance_playback(&ctx);
+        self.advance_replay(&ctx);
         let mut commands = std::mem::take(&mut self.pending);
         egui::Panel::top("stepper").show(ui, |ui| {
             panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
@@ -367,7 +442,9 @@ impl ViewerApp {
         });
         egui::Panel::right("inspector").default_size(360.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                inspector(ui, &self.session, self.settings.stage, &mut self.sort, self.playing, &mut commands);
+                let playing = if self.settings.stage == ViewStage::Replay { self.replay_playing } else { self.playing };
+                let busy = self.replay_job.is_some();
+                inspector(ui, &self.session, &mut self.settings, &mut self.sort, playing, busy, &mut commands);
             });
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {

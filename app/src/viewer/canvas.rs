@@ -207,7 +207,7 @@ pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers
                 painter.add(closed(t, &cc_region(d, p.position, err), Stroke::new(1.5, palette::CC)));
             }
         }
-        if on(layers.cc, ViewStage::Plan) {
+        if on(layers.cc, ViewStage::Plan) && stage == ViewStage::Plan {
             paint_cc(painter, t, session, err);
         }
         if on(layers.hull, ViewStage::Hull) {
@@ -254,9 +254,28 @@ pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers
     if on(layers.population, ViewStage::Search) && stage == ViewStage::Search {
         paint_population(painter, t, session);
     }
-    if stage >= ViewStage::Plan {
-        paint_fingers(painter, t, session, layers);
+    let replay = session.replay.as_ref().and_then(|r| r.as_ref().ok()).filter(|_| stage == ViewStage::Replay);
+    match replay.and_then(|run| run.frame_at(session.replay_time)) {
+        Some(frame) => paint_replay_frame(painter, t, frame),
+        None if stage >= ViewStage::Plan => paint_fingers(painter, t, session, layers),
+        None => {}
     }
+}
+
+fn paint_replay_frame(painter: &Painter, t: &ToScreen, frame: &caging_planner::record::ReplayFrame) {
+    let pts: Vec<Pos2> = frame.object.iter().map(|p| t.to_screen(*p)).collect();
+    painter.add(Shape::closed_line(pts, Stroke::new(2.5, Color32::from_rgb(255, 120, 200))));
+    let radius = t.len(frame.finger_radius).max(3.0);
+    for (k, p) in frame.fingers.iter().enumerate() {
+        painter.circle_filled(t.to_screen(*p), radius, palette::finger_color(k));
+    }
+    painter.text(
+        t.origin + egui::vec2(0.0, -t.origin.y + 40.0),
+        Align2::CENTER_TOP,
+        format!("t = {:.3} s", frame.time),
+        FontId::monospace(13.0),
+        Color32::WHITE,
+    );
 }
 
 fn paint_cc(painter: &Painter, t: &ToScreen, session: &Session, err: f64) {
@@ -305,8 +324,20 @@ fn paint_fingers(painter: &Painter, t: &ToScreen, session: &Session, layers: &La
 
 fn paint_population(painter: &Painter, t: &ToScreen, session: &Session) {
     let Some(a) = session.analysis.as_ref() else { return };
-    let Some(g) = a.generations.get(session.generation) else { return };
     let piv = &a.report.pivots.list;
+    let Some(g) = a.generations.get(session.generation) else {
+        // Not a GA: draw each attempt's gmax set (dashed, in the attempt's order).
+        for at in &a.report.attempts {
+            let Some(set) = &at.best_set else { continue };
+            let pts: Vec<Pos2> = set.iter().chain(set.first()).map(|&i| t.to_screen(piv[i].position)).collect();
+            let c = if at.accepted { Color32::from_rgb(120, 160, 255) } else { Color32::from_gray(110) };
+            painter.add(Shape::dashed_line(&pts, Stroke::new(1.5, c), 6.0, 4.0));
+            for (k, p) in pts.iter().take(set.len()).enumerate() {
+                painter.circle_filled(*p, 5.0, palette::finger_color(k));
+            }
+        }
+        return;
+    };
     // How many genomes use each pivot, drawn as a halo growing with the count.
     let mut count = vec![0usize; piv.len()];
     for genome in &g.population {

@@ -4,6 +4,8 @@
 use super::palette;
 use super::panels::Command;
 use super::session::Session;
+use super::replay::ReplayControls;
+use super::state::Settings;
 use super::stepper::ViewStage;
 use super::teaching::FingerSource;
 use caging_planner::plan::PlanOutcome;
@@ -32,7 +34,16 @@ pub struct TableSort {
 }
 
 /// Draws the inspector for `stage`.
-pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut TableSort, playing: bool, commands: &mut Vec<Command>) {
+pub fn inspector(
+    ui: &mut Ui,
+    session: &Session,
+    settings: &mut Settings,
+    sort: &mut TableSort,
+    playing: bool,
+    busy: bool,
+    commands: &mut Vec<Command>,
+) {
+    let stage = settings.stage;
     ui.heading(format!("Stage: {}", stage.name()));
     ui.label(stage.describe());
     ui.separator();
@@ -46,11 +57,11 @@ pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut Ta
         ViewStage::Boundary => {
             ui.label(format!("{} boundary points, length {:.6} {u}", r.cloud.len(), r.cloud.length()));
             ui.label(format!("normals: {:?}", r.cloud.estimate));
-            ui.label(format!("{:.3} ms", r.timing.boundary));
+            timing(ui, session, r.timing.boundary);
         }
         ViewStage::Pivots => {
             ui.label(format!("{} pivots, step {:.6} {u}, finger radius {}", r.pivots.len(), r.pivots.step, r.pivots.finger_radius));
-            ui.label(format!("{:.3} ms", r.timing.pivots));
+            timing(ui, session, r.timing.pivots);
         }
         ViewStage::Hull => {
             let c = &r.convexified;
@@ -61,7 +72,7 @@ pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut Ta
                 c.simplified.len(),
                 c.hull.core.len()
             ));
-            ui.label(format!("{:.3} ms", r.timing.convexify));
+            timing(ui, session, r.timing.convexify);
         }
         ViewStage::Cspace => {
             let d = &r.difference_body;
@@ -69,7 +80,8 @@ pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut Ta
             if let Some(p) = r.pivots.list.get(session.selected_pivot) {
                 ui.label(format!("CC region of pivot {} at ({:.4}, {:.4})", session.selected_pivot, p.position.x, p.position.y));
             }
-            ui.label(format!("pair table {0} × {0}, {1:.3} ms", r.table.len(), r.timing.cspace));
+            ui.label(format!("pair table {0} × {0}", r.table.len()));
+            timing(ui, session, r.timing.cspace);
         }
         ViewStage::Search => {
             attempts(ui, session);
@@ -81,6 +93,18 @@ pub fn inspector(ui: &mut Ui, session: &Session, stage: ViewStage, sort: &mut Ta
             ui.separator();
             teaching(ui, session, commands);
         }
+        ViewStage::Replay => {
+            plan_summary(ui, session);
+            ui.separator();
+            replay_panel(ui, session, &mut settings.replay, playing, busy, commands);
+        }
+    }
+}
+
+/// Wall time of a stage (hidden for reproducible screenshots).
+fn timing(ui: &mut Ui, session: &Session, ms: f64) {
+    if session.show_timings {
+        ui.label(format!("computed in {ms:.3} ms"));
     }
 }
 
@@ -92,18 +116,23 @@ fn attempts(ui: &mut Ui, session: &Session) {
         ui.label("gmax");
         ui.label("τ");
         ui.label("accepted");
-        ui.label("ms");
+        if session.show_timings {
+            ui.label("ms");
+        }
         ui.end_row();
         for t in &a.report.attempts {
             ui.label(t.fingers.to_string());
             ui.label(t.global_max.map_or("no closure".into(), |g| format!("{g:.6}")));
             ui.label(t.threshold.map_or("–".into(), |t| format!("{:.6}", t.tau)));
             ui.label(if t.accepted { "yes" } else { "no" });
-            ui.label(format!("{:.2}", t.millis));
+            if session.show_timings {
+                ui.label(format!("{:.2}", t.millis));
+            }
             ui.end_row();
         }
     });
-    ui.label(format!("solver {}, search {:.2} ms", a.report.solver.name(), a.report.timing.search));
+    ui.label(format!("solver {}", a.report.solver.name()));
+    timing(ui, session, a.report.timing.search);
 }
 
 fn generations(ui: &mut Ui, session: &Session, playing: bool, commands: &mut Vec<Command>) {
@@ -193,7 +222,8 @@ fn plan_summary(ui: &mut Ui, session: &Session) {
         PlanOutcome::Caged(p) => {
             ui.label(RichText::new(format!("plan margin b = {:.6} {u}", p.margin)).strong());
             ui.label(format!("{} fingers, scatter {:.6} {u}, τ {:.6}, gmax {:.6}", p.fingers.len(), p.scatter, p.tau, p.global_max));
-            ui.label(format!("solver {}, planned in {:.2} ms", r.solver.name(), r.timing.total));
+            ui.label(format!("solver {}", r.solver.name()));
+            timing(ui, session, r.timing.total);
         }
         PlanOutcome::NoCage { reason, .. } => {
             ui.colored_label(palette::LIMITING, format!("No cage: {reason}"));
@@ -235,5 +265,58 @@ fn teaching(ui: &mut Ui, session: &Session, commands: &mut Vec<Command>) {
     });
     if f.source != FingerSource::Plan && ui.button("Reset to the plan").clicked() {
         commands.push(Command::ResetFingers);
+    }
+}
+
+fn replay_panel(ui: &mut Ui, session: &Session, c: &mut ReplayControls, playing: bool, busy: bool, commands: &mut Vec<Command>) {
+    ui.strong("Physics replay");
+    egui::Grid::new("replay_controls").num_columns(2).show(ui, |ui| {
+        let l = ui.label("ω (offset / b)");
+        ui.add(egui::Slider::new(&mut c.omega, 0.0..=0.95)).labelled_by(l.id);
+        ui.end_row();
+        let l = ui.label("translation error (× size/10)");
+        ui.add(egui::Slider::new(&mut c.translation, 0.0..=0.5)).labelled_by(l.id);
+        ui.end_row();
+        let l = ui.label("rotation error (°)");
+        ui.add(egui::Slider::new(&mut c.rotation_deg, 0.0..=15.0)).labelled_by(l.id);
+        ui.end_row();
+        let l = ui.label("scale error");
+        ui.add(egui::Slider::new(&mut c.scale, 0.0..=0.2)).labelled_by(l.id);
+        ui.end_row();
+        let l = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut c.seed)).labelled_by(l.id);
+        ui.end_row();
+    });
+    if ui.add_enabled(!busy && session.analysis.as_ref().is_some_and(|a| a.report.plan().is_some()), egui::Button::new("Run replay")).clicked() {
+        commands.push(Command::RunReplay);
+    }
+    match &session.replay {
+        None => {
+            ui.label(if busy { "replaying…" } else { "not run yet" });
+        }
+        Some(Err(e)) => {
+            ui.colored_label(palette::LIMITING, format!("Replay failed: {e}"));
+        }
+        Some(Ok(run)) => {
+            let color = if run.escaped() { palette::LIMITING } else { egui::Color32::LIGHT_GREEN };
+            ui.colored_label(color, format!("verdict: {}", run.verdict));
+            if run.replanned {
+                ui.small(format!("planned again with fingers of radius {} (the replay needs real fingers)", run.finger_radius));
+            }
+            let end = run.result.frames.last().map_or(0.0, |f| f.time);
+            let mut t = session.replay_time.min(end);
+            ui.horizontal(|ui| {
+                if ui.button(if playing { "pause" } else { "play" }).on_hover_text("Space").clicked() {
+                    commands.push(Command::ToggleReplay);
+                }
+                let l = ui.label("time (s)");
+                if ui.add(egui::Slider::new(&mut t, 0.0..=end)).labelled_by(l.id).changed() {
+                    commands.push(Command::ScrubReplay(t));
+                }
+            });
+            let l = ui.label("speed");
+            ui.add(egui::Slider::new(&mut c.speed, 0.05..=4.0).logarithmic(true)).labelled_by(l.id);
+            ui.label(format!("{} frames, {} steps", run.result.frames.len(), run.result.steps));
+        }
     }
 }

@@ -11,7 +11,14 @@
 //! - [`panels`] draw widgets and return [`panels::Command`]s, applied after the frame by [`app`];
 //! - [`canvas`]: the model in world coordinates with one `to_screen` transform;
 //! - [`worker`]: long work (the GA at high resolution) off the UI thread, with progress;
+//! - [`inspector`]: the right-hand panel (stage numbers, teaching verdict, GA plot, candidates);
+//! - [`replay`]: the physics replay player ([`caging_planner::replay::replay`]);
 //! - [`stepper`], [`teaching`], [`export`], [`screenshot`], [`file_dialog`], [`palette`].
+//!
+//! Keyboard: Left/Right arrows step the stage, Space plays/pauses (GA generations, or the
+//! replay on the replay stage), R re-plans, Esc cancels a background job. Canvas: drag empty
+//! space to pan, scroll to zoom, double-click to fit, drag a finger to move it (Shift: off the
+//! boundary), click a finger or pivot to select it.
 
 pub mod app;
 pub mod canvas;
@@ -20,6 +27,7 @@ pub mod file_dialog;
 pub mod inspector;
 pub mod palette;
 pub mod panels;
+pub mod replay;
 pub mod screenshot;
 pub mod session;
 pub mod state;
@@ -39,6 +47,11 @@ pub const STORAGE_KEY: &str = "caging.viewer/1";
 
 /// Opens the viewer on `shape` (a file or a built-in name; the built-in default when `None`).
 pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
+    open_at(shape, None)
+}
+
+/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`).
+pub fn open_at(shape: Option<PathBuf>, stage: Option<ViewStage>) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("caging — visual debugger")
@@ -49,7 +62,13 @@ pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
     eframe::run_native(
         "caging",
         options,
-        Box::new(move |cc| Ok(Box::new(ViewerApp::from_creation_context(cc, shape)))),
+        Box::new(move |cc| {
+            let mut app = ViewerApp::from_creation_context(cc, shape);
+            if let Some(stage) = stage {
+                app.settings.stage = stage;
+            }
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("cannot open the viewer window: {e}"))
 }

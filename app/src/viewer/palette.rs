@@ -1,24 +1,11 @@
-//! Colours: one per finger (the same palette as the recordings), and the layer colours.
-//!
-//! The finger palette is Okabe–Ito (colour-blind safe). `caging_planner::recording` should
-//! expose the same table as `finger_color(k)`; until it does, this is the one place it lives.
+//! Colours: one per finger, the same palette as the recordings
+//! ([`caging_planner::recording::finger_color`]), and the layer colours.
 
 use egui::Color32;
 
-/// Finger colours, RGBA, cycled by finger index.
-pub const FINGER_RGBA: [[u8; 4]; 7] = [
-    [230, 159, 0, 255],   // orange
-    [86, 180, 233, 255],  // sky blue
-    [0, 158, 115, 255],   // bluish green
-    [240, 228, 66, 255],  // yellow
-    [0, 114, 178, 255],   // blue
-    [213, 94, 0, 255],    // vermillion
-    [204, 121, 167, 255], // reddish purple
-];
-
-/// Colour of finger `k`.
+/// Colour of finger `k` (the recordings' `plan/fingers` colour).
 pub fn finger_color(k: usize) -> Color32 {
-    let [r, g, b, a] = FINGER_RGBA[k % FINGER_RGBA.len()];
+    let [r, g, b, a] = caging_planner::recording::finger_color(k);
     Color32::from_rgba_unmultiplied(r, g, b, a)
 }
 

@@ -44,6 +44,12 @@ pub enum Command {
     SetGeneration(usize),
     /// Play / pause the generation playback.
     TogglePlay,
+    /// Run the physics replay of the plan.
+    RunReplay,
+    /// Play / pause the replay.
+    ToggleReplay,
+    /// Show the replay at this simulated time.
+    ScrubReplay(f64),
     /// Write a file.
     Export(ExportKind, PathBuf),
     /// Write a recording and open it in the Rerun viewer.

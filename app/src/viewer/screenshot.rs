@@ -3,6 +3,7 @@
 //! use Mesa's llvmpipe through EGL on a machine without a GPU).
 
 use super::app::ViewerApp;
+use super::panels::Command;
 use super::session::ShapeSource;
 use super::state::Settings;
 use super::stepper::ViewStage;
@@ -19,14 +20,26 @@ pub struct ScreenshotRequest {
     pub path: PathBuf,
     /// Window size in points.
     pub size: [f32; 2],
+    /// Show wall times (off: the same input gives the same picture).
+    pub show_timings: bool,
 }
 
 /// Renders one frame of a fresh viewer (default settings) and writes it as PNG.
 pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
     let settings = Settings { stage: req.stage, ..Settings::default() };
-    let app = ViewerApp::new(settings, Some(req.source.clone()));
+    let mut app = ViewerApp::new(settings, Some(req.source.clone()));
+    app.session.show_timings = req.show_timings;
     if let Some(s) = app.status.as_ref().filter(|s| s.error) {
         anyhow::bail!("{}", s.text);
+    }
+    if req.stage == ViewStage::Replay {
+        // Without a window the replay runs here, and the picture shows its last frame.
+        app.apply(Command::RunReplay, None);
+        match &app.session.replay {
+            Some(Ok(run)) => app.session.replay_time = run.result.frames.last().map_or(0.0, |f| f.time),
+            Some(Err(e)) => anyhow::bail!("replay failed: {e}"),
+            None => {}
+        }
     }
     let mut harness = egui_kittest::Harness::builder()
         .with_size(egui::vec2(req.size[0], req.size[1]))

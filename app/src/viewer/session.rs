@@ -155,6 +155,12 @@ pub struct Session {
     pub generation: usize,
     /// Selected candidate row, when its set is shown.
     pub candidate: Option<usize>,
+    /// The last replay of the plan (or why it failed).
+    pub replay: Option<Result<super::replay::ReplayRun, String>>,
+    /// Replay playback time, simulated seconds.
+    pub replay_time: f64,
+    /// Whether wall times are shown (off for reproducible screenshots and snapshots).
+    pub show_timings: bool,
 }
 
 impl Session {
@@ -170,6 +176,9 @@ impl Session {
             selected_pivot: 0,
             generation: 0,
             candidate: None,
+            replay: None,
+            replay_time: 0.0,
+            show_timings: true,
         }
     }
 
@@ -183,6 +192,8 @@ impl Session {
                 self.selected_pivot = self.selected_pivot.min(a.report.pivots.len().saturating_sub(1));
                 self.candidate = None;
                 self.plan_error = None;
+                self.replay = None;
+                self.replay_time = 0.0;
                 self.analysis = Some(a);
             }
             Err(e) => {

@@ -161,6 +161,8 @@ pub struct Settings {
     pub play_speed: f32,
     /// Folder the file dialog starts in.
     pub last_folder: Option<std::path::PathBuf>,
+    /// Replay controls.
+    pub replay: super::replay::ReplayControls,
 }
 
 impl Default for Settings {
@@ -173,6 +175,26 @@ impl Default for Settings {
             snap_to_boundary: true,
             play_speed: 10.0,
             last_folder: None,
+            replay: Default::default(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_round_trip_through_storage_json() {
+        let mut s = Settings { stage: ViewStage::Cspace, ..Settings::default() };
+        s.params.pivots = 96;
+        s.params.tau = TauRule::Paper { px_per_unit: Some(300.0) };
+        s.layers.normals = false;
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(serde_json::from_str::<Settings>(&text).unwrap(), s);
+        // Older or partial settings fall back to defaults field by field.
+        let partial: Settings = serde_json::from_str(r#"{"stage": "Hull"}"#).unwrap();
+        assert_eq!(partial.stage, ViewStage::Hull);
+        assert_eq!(partial.params.to_params(), PlanParams::default());
     }
 }

@@ -1,7 +1,6 @@
 //! The pipeline stepper: the stages the viewer walks through, each drawing what it added.
 //!
-//! boundary → pivots → hull → C/CC space → search → plan. (The physics replay stage is added
-//! when the planner's `replay` module is in the build; see the app's README section.)
+//! boundary → pivots → hull → C/CC space → search → plan → replay.
 
 use serde::{Deserialize, Serialize};
 
@@ -20,17 +19,20 @@ pub enum ViewStage {
     Search,
     /// The chosen fingers, their CC regions, breaking segments and margins.
     Plan,
+    /// The plan executed in rapier: fingers contract from ω·b outside.
+    Replay,
 }
 
 impl ViewStage {
     /// Every stage in order.
-    pub const ALL: [ViewStage; 6] = [
+    pub const ALL: [ViewStage; 7] = [
         ViewStage::Boundary,
         ViewStage::Pivots,
         ViewStage::Hull,
         ViewStage::Cspace,
         ViewStage::Search,
         ViewStage::Plan,
+        ViewStage::Replay,
     ];
 
     /// Name used by `--stage` and on the stepper buttons.
@@ -42,6 +44,7 @@ impl ViewStage {
             ViewStage::Cspace => "cspace",
             ViewStage::Search => "search",
             ViewStage::Plan => "plan",
+            ViewStage::Replay => "replay",
         }
     }
 
@@ -54,6 +57,7 @@ impl ViewStage {
             "cspace" | "c-space" | "cc" => Some(Self::Cspace),
             "search" => Some(Self::Search),
             "plan" => Some(Self::Plan),
+            "replay" => Some(Self::Replay),
             _ => None,
         }
     }
@@ -78,6 +82,7 @@ impl ViewStage {
             ViewStage::Cspace => "The difference body D = conv(A) + (-conv(A)); CC(p) = p + D is the region where another finger's C-obstacle meets the one of the finger at p. Click a pivot to move its CC region.",
             ViewStage::Search => "Algorithm 1: gmax and τ per finger count; the GA's population per generation; the candidate set D (margin > τ) by scatter.",
             ViewStage::Plan => "The chosen cage: fingers, the CC regions of the selected finger's neighbours and their intersection, breaking segments. Drag a finger to see the margins change.",
+            ViewStage::Replay => "The plan executed in rapier (the planner's replay): fingers start ω·b outside along their normals and contract on the true object, moved by the perception error and pushed by escape probes.",
         }
     }
 }
@@ -92,7 +97,7 @@ mod tests {
             assert_eq!(ViewStage::parse(s.name()), Some(s));
         }
         assert_eq!(ViewStage::Boundary.step(-1), ViewStage::Boundary);
-        assert_eq!(ViewStage::Plan.step(1), ViewStage::Plan);
+        assert_eq!(ViewStage::Replay.step(1), ViewStage::Replay);
         assert_eq!(ViewStage::Hull.step(2), ViewStage::Search);
     }
 }

@@ -204,3 +204,39 @@ fn empty_geometry() -> PlanGeometry {
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::viewer::session::analyse;
+    use caging_planner::input::builtin;
+    use caging_planner::plan::PlanParams;
+
+    #[test]
+    fn dragging_on_the_square_follows_the_planner() {
+        // The square's best 4-finger cage is the side midpoints with margin L/2 = 0.05.
+        let a = analyse(&builtin::rectangle(), &PlanParams::default(), None).unwrap();
+        let mut f = Fingers::of_plan(&a).unwrap();
+        assert!(matches!(f.verdict(), Verdict::Caged { .. }));
+        let before = f.geometry.evaluation.margin.unwrap();
+        assert!((before - 0.05).abs() < 1e-12);
+        // Slide finger 0 along its side: the margin falls.
+        let p = f.list[0].position;
+        let k = f.drag_to(&a, 0, p + Vec2::new(0.03, 0.0) + Vec2::new(0.0, 0.03), true);
+        assert!(f.list[k].on_boundary);
+        assert!(f.geometry.evaluation.margin.unwrap() < before);
+        // Off the boundary (no snap) the finger stays where it is put.
+        let far = Vec2::new(0.5, 0.5);
+        let k = f.drag_to(&a, k, far, false);
+        assert_eq!(f.list[k].position, far);
+        assert!(!f.list[k].on_boundary);
+    }
+
+    #[test]
+    fn fingers_bunched_on_one_side_have_no_closure() {
+        let a = analyse(&builtin::rectangle(), &PlanParams::default(), None).unwrap();
+        let f = Fingers::of_pivots(&a, &[1, 3, 5, 7], FingerSource::Plan);
+        assert_eq!(f.verdict(), Verdict::NoClosure);
+        assert!(f.verdict().sentence("m").contains("no closure"));
+    }
+}

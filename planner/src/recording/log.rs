@@ -13,7 +13,10 @@ use crate::plan::{Convexified, PlanGeometry};
 use crate::record::{ReplayFrame, Stage};
 use crate::search::ga::GenerationReport;
 use rerun::components::{Radius, TextLogLevel};
-use rerun::{Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars, TextDocument, TextLog};
+use rerun::{
+    Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars, SerializedComponentColumn, TextDocument,
+    TextLog, TimeColumn,
+};
 
 /// Relative chord error of sampled rounded outlines (the JSON report's `hull` uses the same).
 const SAMPLING_REL_ERROR: f64 = 1e-4;
@@ -31,9 +34,22 @@ const BOUNDARY_UI_RADIUS: f32 = 1.5;
 enum When {
     Static,
     Stage(Stage),
-    Generation(usize),
     Sim(f64),
     StageSim(Stage, f64),
+}
+
+/// GA generations not sent yet: they go out as columns (one chunk per entity and burst of
+/// generations), which costs a fraction of one `log` call per generation and entity.
+#[derive(Default)]
+struct Generations {
+    index: Vec<i64>,
+    best_margin: Vec<f64>,
+    mean_margin: Vec<f64>,
+    best_scatter: Vec<f64>,
+    fingers: Vec<f64>,
+    positions: Vec<[f32; 2]>,
+    colors: Vec<[u8; 4]>,
+    lengths: Vec<usize>,
 }
 
 /// The logging state of one recording.
@@ -43,6 +59,7 @@ pub(crate) struct Logger {
     units: String,
     pivots: Vec<[f32; 2]>,
     last_sim_time: Option<f64>,
+    pending: Generations,
 }
 
 fn xy(v: &Vec2) -> [f32; 2] {
@@ -81,7 +98,14 @@ fn fmt_opt(x: Option<f64>) -> String {
 
 impl Logger {
     pub(crate) fn new(stream: RecordingStream) -> Self {
-        Self { stream: Some(stream), error: None, units: String::new(), pivots: Vec::new(), last_sim_time: None }
+        Self {
+            stream: Some(stream),
+            error: None,
+            units: String::new(),
+            pivots: Vec::new(),
+            last_sim_time: None,
+            pending: Generations::default(),
+        }
     }
 
     /// The first logging error, if any.
@@ -90,7 +114,11 @@ impl Logger {
     }
 
     /// Flushes everything logged so far into the sink.
-    pub(crate) fn flush(&self) -> Result<(), String> {
+    pub(crate) fn flush(&mut self) -> Result<(), String> {
+        self.send_generations();
+        if let Some(e) = &self.error {
+            return Err(e.clone());
+        }
         match &self.stream {
             Some(s) => s.flush_blocking().map_err(|e| e.to_string()),
             None => Err("the recording stream is closed".into()),
@@ -99,21 +127,18 @@ impl Logger {
 
     /// Drops the stream (its threads stop; nothing more is written).
     pub(crate) fn close(&mut self) {
+        self.pending = Generations::default();
         self.stream.take();
     }
 
     fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
+        self.send_generations();
         let Some(s) = &self.stream else { return };
         let result = match when {
             When::Static => s.log_static(entity, arch),
             When::Stage(stage) => {
                 s.reset_time();
                 s.set_time_sequence(L::STAGE, stage.index());
-                s.log(entity, arch)
-            }
-            When::Generation(g) => {
-                s.reset_time();
-                s.set_time_sequence(L::GENERATION, g as i64);
                 s.log(entity, arch)
             }
             When::Sim(t) | When::StageSim(_, t) => {
@@ -223,25 +248,57 @@ impl Logger {
     }
 
     pub(crate) fn generation(&mut self, g: &GenerationReport) {
-        let when = When::Generation(g.index);
-        self.emit(L::SEARCH_BEST_MARGIN, when, &Scalars::single(finite_or_nan(g.best_margin)));
-        self.emit(L::SEARCH_MEAN_MARGIN, when, &Scalars::single(finite_or_nan(g.mean_margin)));
-        self.emit(L::SEARCH_BEST_SCATTER, when, &Scalars::single(finite_or_nan(g.best_scatter)));
-        self.emit(L::SEARCH_FINGERS, when, &Scalars::single(g.fingers as f64));
-        if self.pivots.is_empty() {
-            return;
-        }
-        let (mut positions, mut colors) = (Vec::new(), Vec::new());
+        let p = &mut self.pending;
+        p.index.push(g.index as i64);
+        p.best_margin.push(finite_or_nan(g.best_margin));
+        p.mean_margin.push(finite_or_nan(g.mean_margin));
+        p.best_scatter.push(finite_or_nan(g.best_scatter));
+        p.fingers.push(g.fingers as f64);
+        let before = p.positions.len();
         for genome in &g.population {
             for (k, &i) in genome.iter().enumerate() {
-                if let Some(&p) = self.pivots.get(i) {
-                    positions.push(p);
-                    colors.push(finger_color(k));
+                if let Some(&q) = self.pivots.get(i) {
+                    p.positions.push(q);
+                    p.colors.push(finger_color(k));
                 }
             }
         }
-        let points = Points2D::new(positions).with_colors(colors).with_radii([Radius::new_ui_points(PIVOT_UI_RADIUS)]);
-        self.emit(L::SEARCH_POPULATION, when, &points);
+        p.lengths.push(p.positions.len() - before);
+    }
+
+    /// Sends the buffered generations, one chunk per `search/*` entity.
+    fn send_generations(&mut self) {
+        let p = std::mem::take(&mut self.pending);
+        let Some(s) = &self.stream else { return };
+        if p.index.is_empty() {
+            return;
+        }
+        let times = TimeColumn::new_sequence(L::GENERATION, p.index.clone());
+        let scalars = [
+            (L::SEARCH_BEST_MARGIN, p.best_margin),
+            (L::SEARCH_MEAN_MARGIN, p.mean_margin),
+            (L::SEARCH_BEST_SCATTER, p.best_scatter),
+            (L::SEARCH_FINGERS, p.fingers),
+        ];
+        let mut result = Ok(());
+        for (entity, values) in scalars {
+            result = result.and_then(|()| {
+                let columns = Scalars::new(values).columns_of_unit_batches()?;
+                s.send_columns(entity, [times.clone()], columns)
+            });
+        }
+        let rows = p.index.len();
+        let population = || -> rerun::RecordingStreamResult<Vec<SerializedComponentColumn>> {
+            let points = Points2D::update_fields().with_positions(p.positions).with_colors(p.colors).columns(p.lengths)?;
+            let radii = Points2D::update_fields()
+                .with_radii(vec![Radius::new_ui_points(PIVOT_UI_RADIUS); rows])
+                .columns_of_unit_batches()?;
+            Ok(points.chain(radii).collect())
+        };
+        result = result.and_then(|()| s.send_columns(L::SEARCH_POPULATION, [times], population()?));
+        if let Err(e) = result {
+            self.error.get_or_insert(format!("search/*: {e}"));
+        }
     }
 
     pub(crate) fn attempt(&mut self, a: &Attempt) {

@@ -75,11 +75,15 @@ pub struct ProbeParams {
     /// Largest added spin, rad/s, uniform in `[−max, max]` (default 6: up to about 3 rad of
     /// free turning with the default damping).
     pub max_spin: f64,
+    /// Duration over which each probe's velocity and spin are added, seconds (default 0: an
+    /// instantaneous impulse). A positive duration makes each probe a sustained push (a
+    /// constant force and torque) that keeps driving the object along fingers and into gaps.
+    pub push_duration: f64,
 }
 
 impl Default for ProbeParams {
     fn default() -> Self {
-        Self { hold_probes: 4, contract_probes: 3, max_speed: 0.3, min_speed_fraction: 0.5, max_spin: 6.0 }
+        Self { hold_probes: 4, contract_probes: 3, max_speed: 0.3, min_speed_fraction: 0.5, max_spin: 6.0, push_duration: 0.0 }
     }
 }
 
@@ -101,6 +105,9 @@ impl ProbeParams {
         if !(self.max_spin.is_finite() && self.max_spin >= 0.0) {
             return Err(format!("probe max_spin = {} must be ≥ 0", self.max_spin));
         }
+        if !(self.push_duration.is_finite() && self.push_duration >= 0.0) {
+            return Err(format!("probe push_duration = {} must be ≥ 0", self.push_duration));
+        }
         if !(0.0..=1.0).contains(&self.min_speed_fraction) {
             return Err(format!("probe min_speed_fraction = {} must be in [0, 1]", self.min_speed_fraction));
         }
@@ -111,11 +118,14 @@ impl ProbeParams {
     }
 }
 
-/// One probe: at `time`, the object's velocity gains `velocity` and its spin gains `spin`.
+/// One probe: from `time` on, over `duration` (0: at once), the object's velocity gains
+/// `velocity` and its spin gains `spin`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Probe {
     /// Simulated time, seconds.
     pub time: f64,
+    /// Duration of the push, seconds (0: an impulse).
+    pub duration: f64,
     /// Added linear velocity (shape units per second).
     pub velocity: Vec2,
     /// Added angular velocity (rad/s).
@@ -154,7 +164,7 @@ impl Disturbance {
                 let dir = offset + TAU * k as f64 / n as f64;
                 let speed = p.max_speed * rng.uniform(p.min_speed_fraction, 1.0);
                 let spin = p.max_spin * rng.uniform(-1.0, 1.0);
-                probes.push(Probe { time: time(k), velocity: Vec2::new(dir.cos(), dir.sin()) * speed, spin });
+                probes.push(Probe { time: time(k), duration: p.push_duration, velocity: Vec2::new(dir.cos(), dir.sin()) * speed, spin });
             }
         };
         let (nh, nc) = (p.hold_probes, p.contract_probes);

@@ -380,8 +380,30 @@ pub fn replay_setup(setup: &ReplaySetup, params: &ReplayParams, rec: &mut dyn Re
     let mut rng = Rng::new(params.seed);
     let contraction_time = params.omega * setup.margin / params.contraction_speed;
     let disturbance = Disturbance::sample(params, contraction_time, &mut rng);
-    let mut world = World::new(setup, params, &disturbance)?;
-    let result = world.run(params, &disturbance, rec);
+    run_checked(setup, params, &disturbance, rec)
+}
+
+/// Replays `setup` under a given disturbance instead of a sampled one (`params.error`,
+/// `params.probes` and `params.seed` are not used): a scripted escape attempt, or a trial's
+/// [`ReplayResult::disturbance`] replayed again.
+pub fn replay_with_disturbance(
+    setup: &ReplaySetup,
+    params: &ReplayParams,
+    disturbance: &Disturbance,
+    rec: &mut dyn Recorder,
+) -> Result<ReplayResult, ReplayError> {
+    params.validate()?;
+    if setup.fingers.len() < 2 {
+        return Err(ReplayError::Params(format!("{} fingers cannot cage anything", setup.fingers.len())));
+    }
+    let mut sorted = disturbance.clone();
+    sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
+    run_checked(setup, params, &sorted, rec)
+}
+
+fn run_checked(setup: &ReplaySetup, params: &ReplayParams, d: &Disturbance, rec: &mut dyn Recorder) -> Result<ReplayResult, ReplayError> {
+    let mut world = World::new(setup, params, d)?;
+    let result = world.run(params, d, rec);
     rec.replay_verdict(&verdict_text(&result, params));
     Ok(result)
 }

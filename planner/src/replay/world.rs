@@ -219,6 +219,29 @@ impl World {
         self.fingers.iter().map(Finger::centre).collect()
     }
 
+    /// Adds to the object's velocity what the started probes give during the step at `t`: an
+    /// impulse all at once on its first step, a push `dt / duration` of it per step.
+    fn apply_probes(&mut self, started: &[super::Probe], t: f64, dt: f64) {
+        let (mut dv, mut dw) = (Vec2::zeros(), 0.0);
+        for p in started {
+            if p.duration <= 0.0 {
+                if t - p.time < dt - 1e-12 {
+                    dv += p.velocity;
+                    dw += p.spin;
+                }
+            } else if t < p.time + p.duration - 1e-12 {
+                let f = (dt.min(p.time + p.duration - t)) / p.duration;
+                dv += p.velocity * f;
+                dw += p.spin * f;
+            }
+        }
+        if dv != Vec2::zeros() || dw != 0.0 {
+            let b = &mut self.pw.bodies[self.object];
+            b.set_linvel(b.linvel() + rv(dv), true);
+            b.set_angvel(b.angvel() + dw, true);
+        }
+    }
+
     /// Steps 3–5: hold with probes, contract with probes, judge.
     pub(super) fn run(&mut self, params: &ReplayParams, d: &Disturbance, rec: &mut dyn Recorder) -> ReplayResult {
         let dt = params.dt;
@@ -237,12 +260,9 @@ impl World {
         while steps < max_steps {
             let t = steps as f64 * dt;
             while next_probe < d.probes.len() && d.probes[next_probe].time <= t + 1e-12 {
-                let p = d.probes[next_probe];
-                let b = &mut self.pw.bodies[self.object];
-                b.set_linvel(b.linvel() + rv(p.velocity), true);
-                b.set_angvel(b.angvel() + p.spin, true);
                 next_probe += 1;
             }
+            self.apply_probes(&d.probes[..next_probe], t, dt);
             let contracting = t >= params.hold_time - 1e-12;
             let mut all_stopped = contracting;
             for k in 0..self.fingers.len() {
@@ -275,7 +295,8 @@ impl World {
             }
             let b = &self.pw.bodies[self.object];
             let at_rest = b.linvel().length() <= params.rest_speed && b.angvel().abs() <= params.rest_spin;
-            if all_stopped && at_rest && next_probe == d.probes.len() {
+            let pushing = d.probes.iter().any(|p| p.duration > 0.0 && t < p.time + p.duration);
+            if all_stopped && at_rest && next_probe == d.probes.len() && !pushing {
                 rest += dt;
                 if rest >= params.settle_time - 1e-12 {
                     break;

@@ -71,34 +71,40 @@ fn min_of(a: f64, b: f64) -> f64 {
 }
 
 /// The largest breaking margin of any closure `n`-set, with one set attaining it.
+///
+/// Starts are visited in decreasing order of their best possible value (the better of their
+/// best outgoing and incoming steps), after a lower bound from evenly spaced sets; a start
+/// whose bound cannot beat the incumbent is skipped, and only path ends whose value still beats
+/// it are extended.
 pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
     let size = t.len();
     if n < 3 || n > size {
         return None;
     }
     let win = incoming_weights(t);
-    let mut best = f64::NEG_INFINITY;
-    let mut best_set: Vec<usize> = Vec::new();
+    let (mut best, mut best_set) = evenly_spaced_bound(t, n);
+    let mut starts: Vec<(f64, usize)> = (0..=size - n)
+        .map(|s| {
+            let out_best = t.weight_row(s)[s + 1..].iter().fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
+            let in_best = win[s * size + s + 1..(s + 1) * size].iter().fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
+            (min_of(out_best, in_best), s)
+        })
+        .collect();
+    starts.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
     // val[k][j]: best min-weight of a path s → … → j with k steps (k = 1..n−1).
     let mut val = vec![vec![f64::NEG_INFINITY; size]; n];
-    for s in 0..=size - n {
-        let row = t.weight_row(s);
-        let out_best = row[s + 1..].iter().fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
-        let in_best = (s + 1..size).map(|j| win[s * size + j]).fold(f64::NEG_INFINITY, max_of);
-        if min_of(out_best, in_best) <= best {
-            continue;
+    for &(ub, s) in &starts {
+        if ub <= best {
+            break;
         }
+        let row = t.weight_row(s);
         val[1][s + 1..].copy_from_slice(&row[s + 1..]);
         for k in 2..n {
             let (done, rest) = val.split_at_mut(k);
             let (prev, cur) = (&done[k - 1], &mut rest[0]);
+            let lo = s + k - 1;
             for j in s + k..=size - (n - k) {
-                let wj = &win[j * size..j * size + j];
-                let mut m = f64::NEG_INFINITY;
-                for i in s + k - 1..j {
-                    m = max_of(m, min_of(prev[i], wj[i]));
-                }
-                cur[j] = m;
+                cur[j] = max_min_dot(&prev[lo..j], &win[j * size + lo..j * size + j]);
             }
         }
         for j in s + n - 1..size {
@@ -110,6 +116,60 @@ pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
         }
     }
     (!best_set.is_empty()).then_some(MaxMargin { fingers: best_set, margin: best })
+}
+
+/// `max_i min(a[i], b[i])`, in four independent lanes so the compiler can vectorise it.
+#[inline]
+fn max_min_dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [f64::NEG_INFINITY; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] = max_of(acc[l], min_of(x[l], y[l]));
+        }
+    }
+    let mut m = max_of(max_of(acc[0], acc[1]), max_of(acc[2], acc[3]));
+    for (x, y) in ra.iter().zip(rb) {
+        m = max_of(m, min_of(*x, *y));
+    }
+    m
+}
+
+/// `min_i prev[i] + row[i]` over the increasing indices `alive` below `row.len()`.
+#[inline]
+fn min_plus_dot(prev: &[f64], row: &[f64], alive: &[usize]) -> f64 {
+    let end = alive.partition_point(|&i| i < row.len());
+    let mut acc = [f64::INFINITY; 4];
+    let chunks = alive[..end].chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..4 {
+            acc[l] = min_of(acc[l], prev[c[l]] + row[c[l]]);
+        }
+    }
+    let mut m = min_of(min_of(acc[0], acc[1]), min_of(acc[2], acc[3]));
+    for &i in rest {
+        m = min_of(m, prev[i] + row[i]);
+    }
+    m
+}
+
+/// A lower bound from sets of `n` pivots spaced `N / n` apart, at every offset.
+fn evenly_spaced_bound(t: &PairTable, n: usize) -> (f64, Vec<usize>) {
+    let size = t.len();
+    let mut best = (f64::NEG_INFINITY, Vec::new());
+    for offset in 0..size.div_ceil(n) {
+        let set: Vec<usize> = (0..n).map(|k| offset + k * size / n).collect();
+        if set.windows(2).any(|w| w[0] >= w[1]) || set[n - 1] >= size {
+            continue;
+        }
+        let b = (0..n).map(|k| t.weight(set[k], set[(k + 1) % n])).fold(f64::INFINITY, min_of);
+        if b > best.0 {
+            best = (b, set);
+        }
+    }
+    best
 }
 
 /// Recovers a path attaining `val[n−1][last]` by matching values backwards.
@@ -145,32 +205,40 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
             }
         }
     }
+    let quantum = crate::kernel::SCATTER_REL_TOL * t.scale();
     let mut cost = vec![vec![inf; size]; n];
     let mut marg = vec![vec![f64::NEG_INFINITY; size]; n];
     let mut best: Option<MinScatter> = None;
+    let mut alive: Vec<usize> = Vec::with_capacity(size);
     for s in 0..=size - n {
         for j in s + 1..size {
             let ok = md[j * size + s] < inf;
             cost[1][j] = if ok { t.dist(s, j) } else { inf };
             marg[1][j] = if ok { t.weight(s, j) } else { f64::NEG_INFINITY };
         }
+        // Partial paths that cannot reach the incumbent's tie cell are not extended.
+        let bound = best.as_ref().map_or(inf, |b| b.scatter + 2.0 * quantum);
         for k in 2..n {
+            let (done, rest) = cost.split_at_mut(k);
+            let (prev, cur) = (&done[k - 1], &mut rest[0]);
+            alive.clear();
+            alive.extend((s + k - 1..size).filter(|&i| prev[i] < bound));
             for j in s + k..=size - (n - k) {
                 let mj = &md[j * size..j * size + j];
-                let prev = &cost[k - 1];
-                let mut c = inf;
-                for i in s + k - 1..j {
-                    c = min_of(c, prev[i] + mj[i]);
-                }
+                let mut c = min_plus_dot(prev, mj, &alive);
                 // Among steps on the least tie-grid cost, keep the larger running margin (then
                 // the lesser cost), as the exhaustive tie rule does for whole sets.
                 let mut m = f64::NEG_INFINITY;
                 if c < inf {
                     let key = t.scatter_key(c);
+                    let near = c + 2.0 * quantum;
                     let mut cm = inf;
-                    for i in s + k - 1..j {
+                    for &i in &alive {
+                        if i >= j {
+                            break;
+                        }
                         let ci = prev[i] + mj[i];
-                        if ci < inf && t.scatter_key(ci) == key {
+                        if ci <= near && t.scatter_key(ci) == key {
                             let mi = min_of(marg[k - 1][i], t.weight(i, j));
                             if mi > m || (mi == m && ci < cm) {
                                 m = mi;
@@ -180,7 +248,7 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
                     }
                     c = cm;
                 }
-                cost[k][j] = c;
+                cur[j] = c;
                 marg[k][j] = m;
             }
         }
