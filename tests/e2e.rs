@@ -357,6 +357,38 @@ fn replay_frames_are_recorded_on_sim_time() {
     assert_eq!(verdict.texts("TextLog:text"), vec!["caged: the object stayed inside the fingers".to_string()]);
 }
 
+/// `caging replay --save`: the plan and the physics replay of trial 0 in one recording.
+#[test]
+fn replay_recording_has_the_plan_and_the_simulation() {
+    let dir = TempDir::new("replay_cli");
+    let file = dir.join("replay.rrd");
+    let out = caging(&["replay", "rectangle", "--json", "--save", file.to_str().unwrap()]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let json = out.json();
+    let n = json["fingers"].as_u64().unwrap() as usize;
+    let rec = Recording::read(&file).unwrap();
+    let found = rec.entities();
+    for e in STATIC_ENTITIES.iter().chain(&["plan/fingers", "plan/summary", "sim/object", "sim/fingers", "sim/verdict"]) {
+        assert!(found.contains(e), "replay recording lacks {e}");
+    }
+    assert_eq!(rec.timelines.get("sim_time"), Some(&TimeType::DurationNs));
+    let frames = rec.rows_of("sim/fingers");
+    assert!(frames.len() >= 2, "several replay frames");
+    let times: Vec<i64> = frames.iter().map(|r| r.time("sim_time").expect("on sim_time")).collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "frames in time order");
+    for f in &frames {
+        assert_eq!(f.positions().len(), n, "every frame shows every finger");
+        assert_eq!(f.colors("Points2D:colors"), (0..n).map(finger_color).collect::<Vec<_>>(), "finger colours");
+    }
+    assert_eq!(rec.rows_of("sim/object").len(), frames.len(), "one object outline per frame");
+    let verdict = rec.only("sim/verdict");
+    assert_eq!(verdict.time("stage"), Some(Stage::Replay.index()));
+    assert_eq!(verdict.time("sim_time"), times.last().copied(), "the verdict closes the replay");
+    let outcome = json["trials"][0]["outcome"].as_str().unwrap();
+    let text = verdict.texts("TextLog:text").concat();
+    assert!(text.contains(outcome), "verdict {text:?} names the outcome {outcome}");
+}
+
 // ---- the command as a process ----
 
 fn cli_process(args: &[&str], env: &[(&str, &str)]) -> Command {
@@ -444,6 +476,8 @@ fn export_samples_writes_small_readable_recordings() {
     assert_eq!(out.code, 0, "{}", out.stderr);
     let files = dir.files();
     assert!(files.len() >= 3, "one sample per Table 2 target at least: {files:?}");
+    assert!(files.iter().all(|f| f.ends_with(".rrd")), "only finished recordings: {files:?}");
+    assert!(files.iter().any(|f| f.ends_with("_replay.rrd")), "a replay sample: {files:?}");
     for f in files {
         check_sample(&dir.join(&f));
     }
@@ -455,10 +489,18 @@ fn check_sample(path: &Path) {
     assert!(bytes <= 2 * 1024 * 1024, "{name}: {bytes} bytes > 2 MB");
     let rec = Recording::read(path).unwrap_or_else(|e| panic!("{e}"));
     let found = rec.entities();
-    for e in STATIC_ENTITIES.iter().chain(&SEARCH_ENTITIES).chain(&["plan/summary"]) {
+    for e in STATIC_ENTITIES.iter().chain(&["plan/summary", "plan/fingers"]) {
         assert!(found.contains(e), "{name}: no {e}");
     }
-    best_margin_is_monotone(&rec, &name.to_string());
+    let replay = path.file_stem().unwrap().to_string_lossy().ends_with("_replay");
+    let timed: &[&str] = if replay { &["sim/object", "sim/fingers", "sim/verdict"] } else { &SEARCH_ENTITIES };
+    for e in timed {
+        assert!(found.contains(e), "{name}: no {e}");
+    }
+    if !replay {
+        best_margin_is_monotone(&rec, &name.to_string());
+    }
+    assert!(rec.blueprint_views.contains(&"2D".to_string()), "{name}: default blueprint");
 }
 
 fn best_margin_is_monotone(rec: &Recording, name: &str) {

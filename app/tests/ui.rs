@@ -180,7 +180,7 @@ fn the_file_dialog_opens_a_typed_path() {
     }
     let mut h = harness(ViewStage::Plan, false);
     h.get_by_label("Open file…").click();
-    h.run_steps(2);
+    h.run_steps(4); // a new window is laid out invisibly on its first frame
     h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").focus();
     h.run_steps(1);
     h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").type_text(path.to_str().unwrap());

@@ -115,6 +115,8 @@ fn recording_budget(c: &mut Criterion) {
         std::fs::metadata(&path).unwrap().len()
     );
 
+    breakdown(&events, &path);
+
     let mut g = c.benchmark_group("recording");
     g.sample_size(20);
     g.bench_function("plan_ga100", |b| b.iter(|| plan(black_box(&shape), &p).unwrap()));
@@ -128,6 +130,26 @@ fn recording_budget(c: &mut Criterion) {
     });
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Mean time of the three parts of a recording (create, events, finish), printed for the report.
+fn breakdown(events: &Events, path: &Path) {
+    use std::time::{Duration, Instant};
+    let runs = 30;
+    let (mut create, mut log, mut finish) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
+    for _ in 0..runs {
+        let t = Instant::now();
+        let mut rec = RrdRecorder::create(path, "caging_bench").unwrap();
+        create += t.elapsed();
+        let t = Instant::now();
+        events.replay(&mut rec);
+        log += t.elapsed();
+        let t = Instant::now();
+        rec.finish().unwrap();
+        finish += t.elapsed();
+    }
+    let ms = |d: Duration| d.as_secs_f64() * 1e3 / f64::from(runs);
+    println!("recording breakdown (mean of {runs}): create {:.2} ms, events {:.2} ms, finish {:.2} ms", ms(create), ms(log), ms(finish));
 }
 
 criterion_group!(benches, recording_budget);

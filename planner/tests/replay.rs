@@ -194,7 +194,7 @@ fn a_finger_whose_start_is_inside_the_true_object_starts_at_first_contact() {
     let half = 0.05 * (1.0 + r.disturbance.scale);
     for p in &r.fingers_start {
         let gap = p.x.abs().max(p.y.abs()) - half - 0.01;
-        assert!(gap >= 0.0 && gap < 6e-4, "placed at first contact: gap {gap}");
+        assert!((0.0..6e-4).contains(&gap), "placed at first contact: gap {gap}");
     }
     assert!(!r.outcome.escaped());
 }

@@ -1,7 +1,7 @@
 //! `caging export-samples [--out recordings/] [--assets assets/]`: regenerates the sample
 //! recordings of `recordings/` (issue 4), one per Table 2 target and a few real outlines, each
-//! planned with the GA so that the `generation` timeline is filled. `recordings/README.md` says
-//! what each file shows.
+//! planned with the GA so that the `generation` timeline is filled, and a physics replay (the
+//! `sim_time` timeline). `recordings/README.md` says what each file shows.
 
 use super::common::{load_shape_arg, with_recorder};
 use super::{CliError, CliResult, EXIT_OK};
@@ -47,6 +47,9 @@ const SAMPLES: &[Sample] = &[
     Sample { file: "horse_mask.rrd", shape: "masks/horse.png", finger_radius: 0.0 },
 ];
 
+/// Replay samples: `caging replay INPUT --save FILE` (the plan, then trial 0 on `sim_time`).
+const REPLAY_SAMPLES: &[(&str, &str)] = &[("rectangle_replay.rrd", "shapes/rectangle.json")];
+
 /// Planner parameters of the samples: defaults with the GA, seed 0.
 fn sample_params(s: &Sample) -> PlanParams {
     PlanParams { solver: SolverKind::Ga, seed: 0, finger_radius: s.finger_radius, ..PlanParams::default() }
@@ -57,7 +60,7 @@ fn shape_arg(assets: &Path, s: &Sample) -> String {
 }
 
 /// Runs `caging export-samples`.
-pub fn run(a: ExportArgs, out: &mut dyn Write, _err: &mut dyn Write) -> CliResult {
+pub fn run(a: ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     std::fs::create_dir_all(&a.out).map_err(|e| CliError::failure(format!("{}: {e}", a.out.display())))?;
     for s in SAMPLES {
         let arg = shape_arg(&a.assets, s);
@@ -69,9 +72,27 @@ pub fn run(a: ExportArgs, out: &mut dyn Write, _err: &mut dyn Write) -> CliResul
         let bytes = std::fs::metadata(&path)?.len();
         let margin = report.plan().map_or_else(|| "no cage".to_string(), |p| format!("margin {:.6} {}", p.margin, shape.units));
         writeln!(out, "{}  {:>8} bytes  {} ({})", path.display(), bytes, arg, margin)?;
-        if bytes > MAX_SAMPLE_BYTES {
-            return Err(CliError::failure(format!("{}: {bytes} bytes, more than the {MAX_SAMPLE_BYTES} allowed for a sample", path.display())));
+        check_size(&path, bytes)?;
+    }
+    for (file, input) in REPLAY_SAMPLES {
+        let path = a.out.join(file);
+        let arg = a.assets.join(input).to_string_lossy().into_owned();
+        let argv = ["caging", "replay", &arg, "--save", &path.to_string_lossy()].map(std::ffi::OsString::from).to_vec();
+        let mut text = Vec::new();
+        let code = super::run(argv, &mut text, err);
+        if code != EXIT_OK {
+            return Err(CliError { code, message: format!("{}: the replay sample failed", path.display()) });
         }
+        let bytes = std::fs::metadata(&path)?.len();
+        writeln!(out, "{}  {:>8} bytes  {} (replay)", path.display(), bytes, arg)?;
+        check_size(&path, bytes)?;
     }
     Ok(EXIT_OK)
+}
+
+fn check_size(path: &Path, bytes: u64) -> Result<(), CliError> {
+    if bytes > MAX_SAMPLE_BYTES {
+        return Err(CliError::failure(format!("{}: {bytes} bytes, more than the {MAX_SAMPLE_BYTES} allowed for a sample", path.display())));
+    }
+    Ok(())
 }

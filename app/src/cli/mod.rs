@@ -99,7 +99,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         }
     };
     let result = match cli.command {
-        None => view::open_default(),
+        None => view::open_default(out, err),
         Some(Command::Plan(a)) => plan::run(a, out),
         Some(Command::Bench(a)) => bench::run(a, out, err),
         Some(Command::Replay(a)) => replay::run_replay(a, out),

@@ -59,8 +59,31 @@ fn parse_size(s: &str) -> Result<[f32; 2], CliError> {
     Ok([w, h])
 }
 
-/// `caging` without arguments.
-pub fn open_default() -> CliResult {
+/// `caging` without arguments: the viewer on the paper's polygon; on a machine without a
+/// display (no `DISPLAY` or `WAYLAND_DISPLAY`), the same plan printed as a table instead, so the
+/// README's run command does the main job everywhere.
+pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
+    if !has_display {
+        writeln!(err, "caging: no display (DISPLAY/WAYLAND_DISPLAY unset): planning the default shape headless; `caging view --screenshot F.png` renders the viewer")?;
+        let args = super::plan::PlanArgs {
+            shape: "polygon".into(),
+            flags: default_flags(),
+            json: false,
+            save: None,
+        };
+        return super::plan::run(args, out);
+    }
     crate::viewer::open(None).map_err(CliError::failure)?;
     Ok(EXIT_OK)
+}
+
+fn default_flags() -> super::common::PlanFlags {
+    use clap::Parser;
+    #[derive(Parser)]
+    struct Defaults {
+        #[command(flatten)]
+        flags: super::common::PlanFlags,
+    }
+    Defaults::parse_from(["caging"]).flags
 }
