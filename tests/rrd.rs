@@ -12,6 +12,9 @@ use std::path::Path;
 /// Timelines Rerun adds by itself (wall clock and log counter): not part of the content.
 pub const AUTOMATIC_TIMELINES: [&str; 2] = ["log_time", "log_tick"];
 
+/// One value of a recording's content: entity, times, component identifier, values.
+pub type ContentValue = (String, Vec<(String, i64)>, String, ArrayRef);
+
 /// One logged row: an entity, its times and its components (identifier → this row's values).
 #[derive(Clone, Debug)]
 pub struct Row {
@@ -129,7 +132,7 @@ impl Recording {
     /// The content as sorted `(entity, times, component, values)` tuples, without row ids,
     /// automatic timelines or Rerun's own `__properties` (which hold the wall-clock start time):
     /// two runs with the same input and seed must give equal contents.
-    pub fn content(&self) -> Vec<(String, Vec<(String, i64)>, String, ArrayRef)> {
+    pub fn content(&self) -> Vec<ContentValue> {
         let mut out: Vec<_> = self
             .rows
             .iter()

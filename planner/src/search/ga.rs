@@ -9,7 +9,11 @@
 //! Each generation: elitism (the best `elitism` genomes by the phase's fitness, and always the
 //! largest-margin genome, survive), tournament selection, crossover (the child draws its genes
 //! from the union of both parents' genes) and mutation (a gene moves by a small offset, or
-//! jumps anywhere), each followed by a repair that restores `n` distinct increasing genes.
+//! jumps anywhere, or the whole set turns by one offset), each followed by a repair that
+//! restores `n` distinct increasing genes. The elites are then improved by a short local search
+//! (each finger in turn moved to its best pivot between its two neighbours, the others fixed;
+//! then neighbour pairs and the whole set shifted together by up to four pivots):
+//! the "improved GA" of the paper's conclusion, which climbs the plateaus of a max–min fitness.
 //! Everything random comes from one seeded [`Rng`], so a seed gives bit-identical runs.
 //!
 //! The search is steppable ([`GaRun::step`], [`GaRun::run`], [`GaRun::snapshot`]) so the viewer
@@ -38,10 +42,12 @@ pub struct GaParams {
     pub jump_rate: f64,
     /// Tournament size (default 3).
     pub tournament: usize,
-    /// Genomes copied unchanged into the next generation (default 2).
+    /// Genomes kept into the next generation, improved by local search (default 4).
     pub elitism: usize,
     /// Share of the initial population seeded with evenly spaced sets (default 0.5).
     pub seeded_share: f64,
+    /// Local-search passes over the elites per generation (default 4; 0 = plain GA).
+    pub local_search: usize,
     /// Seed of the run.
     pub seed: u64,
 }
@@ -56,8 +62,9 @@ impl Default for GaParams {
             mutation_rate: 0.25,
             jump_rate: 0.1,
             tournament: 3,
-            elitism: 2,
+            elitism: 4,
             seeded_share: 0.5,
+            local_search: 4,
             seed: 0,
         }
     }
@@ -399,6 +406,12 @@ impl<'t> GaRun<'t> {
     fn mutate(&mut self, g: &mut [usize]) {
         let size = self.table.len() as i64;
         let reach = (size / (4 * self.n as i64)).max(1);
+        if self.rng.chance(self.params.mutation_rate / 2.0) {
+            let d = self.rng.below(2 * reach as usize + 1) as i64 - reach;
+            for x in g.iter_mut() {
+                *x = (*x as i64 + d).rem_euclid(size) as usize;
+            }
+        }
         for x in g.iter_mut() {
             if !self.rng.chance(self.params.mutation_rate) {
                 continue;
@@ -415,7 +428,11 @@ impl<'t> GaRun<'t> {
     /// Advances one generation and reports it.
     pub fn step(&mut self) -> GenerationReport {
         let ranked = self.ranked();
-        let mut next: Vec<Vec<usize>> = ranked.iter().take(self.params.elitism).map(|&i| self.population[i].clone()).collect();
+        let mut next: Vec<Vec<usize>> = ranked
+            .iter()
+            .take(self.params.elitism)
+            .map(|&i| self.local_search(self.population[i].clone(), self.fitness[i]))
+            .collect();
         // The largest-margin genome always survives, so the population's best margin never falls.
         let top_margin = self.top_margin_index();
         if !next.contains(&self.population[top_margin]) {
@@ -438,6 +455,59 @@ impl<'t> GaRun<'t> {
         self.generation += 1;
         self.evaluate();
         self.report()
+    }
+
+    /// Coordinate ascent: each gene in turn moves to the best pivot strictly between its two
+    /// neighbours (the others fixed), for at most `local_search` passes while that helps.
+    fn local_search(&self, mut g: Vec<usize>, mut f: Fitness) -> Vec<usize> {
+        let size = self.table.len();
+        let n = self.n;
+        for _ in 0..self.params.local_search {
+            let mut improved = false;
+            for k in 0..n {
+                let (prev, next) = (g[(k + n - 1) % n], g[(k + 1) % n]);
+                let span = (next + size - prev) % size;
+                for step in 1..span.max(1) {
+                    let x = (prev + step) % size;
+                    if x == g[k] {
+                        continue;
+                    }
+                    let mut c = g.clone();
+                    c[k] = x;
+                    c.sort_unstable();
+                    let fc = Fitness::of(self.table, &c, self.kind);
+                    if fc.beats(&f, self.phase) {
+                        g = c;
+                        f = fc;
+                        improved = true;
+                    }
+                }
+            }
+            // Coordinated moves: a neighbour pair, or the whole set, shifted together.
+            for d in [-4i64, -3, -2, -1, 1, 2, 3, 4] {
+                for k in 0..=n {
+                    let mut c = g.clone();
+                    let members: Vec<usize> = if k == n { (0..n).collect() } else { vec![k, (k + 1) % n] };
+                    for &m in &members {
+                        c[m] = (c[m] as i64 + d).rem_euclid(size as i64) as usize;
+                    }
+                    c.sort_unstable();
+                    if c.windows(2).any(|w| w[0] == w[1]) {
+                        continue;
+                    }
+                    let fc = Fitness::of(self.table, &c, self.kind);
+                    if fc.beats(&f, self.phase) {
+                        g = c;
+                        f = fc;
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        g
     }
 
     fn top_margin_index(&self) -> usize {
