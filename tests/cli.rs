@@ -9,7 +9,11 @@ fn run(args: &[&str]) -> (i32, String, String) {
     argv.extend(args.iter().map(|a| a.into()));
     let (mut out, mut err) = (Vec::new(), Vec::new());
     let code = caging_app::cli::run(argv, &mut out, &mut err);
-    (code, String::from_utf8_lossy(&out).into_owned(), String::from_utf8_lossy(&err).into_owned())
+    (
+        code,
+        String::from_utf8_lossy(&out).into_owned(),
+        String::from_utf8_lossy(&err).into_owned(),
+    )
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -21,13 +25,29 @@ fn scratch(name: &str) -> PathBuf {
 
 fn assert_bad(file: &Path, problem: &str) {
     let save = file.with_extension("rrd");
-    let (code, out, err) = run(&["plan", file.to_str().unwrap(), "--save", save.to_str().unwrap()]);
+    let (code, out, err) = run(&[
+        "plan",
+        file.to_str().unwrap(),
+        "--save",
+        save.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "exit code for {}: {err}", file.display());
-    assert!(err.contains(&file.display().to_string()), "message names the file: {err}");
+    assert!(
+        err.contains(&file.display().to_string()),
+        "message names the file: {err}"
+    );
     assert!(err.contains(problem), "message says `{problem}`: {err}");
     assert!(out.is_empty(), "no output on error: {out}");
     assert!(!save.exists(), "no recording is left behind");
-    let tmp: Vec<_> = std::fs::read_dir(file.parent().unwrap()).unwrap().flatten().filter(|e| e.path().extension().is_some_and(|x| x == "rrd" || x == "tmp")).collect();
+    let tmp: Vec<_> = std::fs::read_dir(file.parent().unwrap())
+        .unwrap()
+        .flatten()
+        .filter(|e| {
+            e.path()
+                .extension()
+                .is_some_and(|x| x == "rrd" || x == "tmp")
+        })
+        .collect();
     assert!(tmp.is_empty(), "no partial files: {tmp:?}");
 }
 
@@ -39,18 +59,51 @@ fn every_bad_input_class_is_a_clear_error_with_exit_code_2() {
         std::fs::write(&p, text).unwrap();
         p
     };
-    assert_bad(&write("malformed.json", "{\"outer\": [[0, 0], [1, 0],"), "malformed JSON at line 1");
-    assert_bad(&write("two.json", r#"{"outer": [[0, 0], [1, 0], [0, 0]]}"#), "fewer than 3 distinct points");
-    assert_bad(&write("flat.json", r#"{"outer": [[0, 0], [1, 1], [2, 2], [3, 3]]}"#), "zero area");
-    assert_bad(&write("bowtie.json", r#"{"outer": [[0, 0], [1, 1], [1, 0], [0, 1]]}"#), "self-intersecting");
-    assert_bad(&write("nan.json", r#"{"outer": [[0, 0], [NaN, 1], [1, 1], [1, 0]]}"#), "point 1 has a NaN");
-    assert_bad(&write("inf.json", r#"{"outer": [[0, 0], [Infinity, 1], [1, 1]]}"#), "infinite");
-    assert_bad(&write("notashape.json", r#"{"hello": 1}"#), "not a shape file");
+    assert_bad(
+        &write("malformed.json", "{\"outer\": [[0, 0], [1, 0],"),
+        "malformed JSON at line 1",
+    );
+    assert_bad(
+        &write("two.json", r#"{"outer": [[0, 0], [1, 0], [0, 0]]}"#),
+        "fewer than 3 distinct points",
+    );
+    assert_bad(
+        &write(
+            "flat.json",
+            r#"{"outer": [[0, 0], [1, 1], [2, 2], [3, 3]]}"#,
+        ),
+        "zero area",
+    );
+    assert_bad(
+        &write(
+            "bowtie.json",
+            r#"{"outer": [[0, 0], [1, 1], [1, 0], [0, 1]]}"#,
+        ),
+        "self-intersecting",
+    );
+    assert_bad(
+        &write(
+            "nan.json",
+            r#"{"outer": [[0, 0], [NaN, 1], [1, 1], [1, 0]]}"#,
+        ),
+        "point 1 has a NaN",
+    );
+    assert_bad(
+        &write("inf.json", r#"{"outer": [[0, 0], [Infinity, 1], [1, 1]]}"#),
+        "infinite",
+    );
+    assert_bad(
+        &write("notashape.json", r#"{"hello": 1}"#),
+        "not a shape file",
+    );
     assert_bad(&dir.join("missing.json"), "cannot read the file");
     let empty = dir.join("empty.png");
     image::GrayImage::new(16, 12).save(&empty).unwrap();
     assert_bad(&empty, "empty mask");
-    assert_bad(&write("garbage.png", "not a png"), "cannot decode the image");
+    assert_bad(
+        &write("garbage.png", "not a png"),
+        "cannot decode the image",
+    );
 }
 
 #[test]
@@ -63,11 +116,18 @@ fn bad_parameters_are_exit_code_2() {
     assert!(err.contains("--solver magic"), "{err}");
     let (code, _, err) = run(&["plan", "assets/shapes/fa_mug.json", "--tau-rule", "paper"]);
     assert_eq!(code, 2);
-    assert!(err.contains("px-per-unit") || err.contains("cannot read"), "{err}");
+    assert!(
+        err.contains("px-per-unit") || err.contains("cannot read"),
+        "{err}"
+    );
 }
 
 fn asset(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel).display().to_string()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(rel)
+        .display()
+        .to_string()
 }
 
 #[test]
@@ -84,13 +144,19 @@ fn plan_json_follows_the_contract() {
     let fingers = v["result"]["fingers"].as_array().unwrap();
     assert!(fingers.len() >= 3);
     let margin = v["result"]["margin"].as_f64().unwrap();
-    let min_a = fingers.iter().map(|f| f["margin"].as_f64().unwrap()).fold(f64::INFINITY, f64::min);
+    let min_a = fingers
+        .iter()
+        .map(|f| f["margin"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
     assert!((margin - min_a).abs() < 1e-15, "b = min_k a_k");
     let tau = v["result"]["tau"].as_f64().unwrap();
     assert!(margin > tau);
     for f in fingers {
         let p = f["pivot"].as_u64().unwrap() as usize;
-        assert_eq!(f["position"], v["pivots"][p]["position"], "fingers[].pivot indexes pivots");
+        assert_eq!(
+            f["position"], v["pivots"][p]["position"],
+            "fingers[].pivot indexes pivots"
+        );
     }
     let attempts = v["attempts"].as_array().unwrap();
     assert_eq!(attempts.last().unwrap()["accepted"], true);
@@ -101,11 +167,20 @@ fn plan_json_follows_the_contract() {
 #[test]
 fn no_cage_is_exit_code_3_with_a_null_result() {
     // A square with only 3 fingers allowed has best margin 0: never above τ.
-    let (code, out, err) = run(&["plan", &asset("assets/shapes/rectangle.json"), "--max-fingers", "3", "--json"]);
+    let (code, out, err) = run(&[
+        "plan",
+        &asset("assets/shapes/rectangle.json"),
+        "--max-fingers",
+        "3",
+        "--json",
+    ]);
     assert_eq!(code, 3, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["result"].is_null());
-    assert!(v["no_cage"]["reason"].as_str().unwrap().contains("does not exceed"));
+    assert!(v["no_cage"]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("does not exceed"));
 }
 
 #[test]
@@ -118,7 +193,11 @@ fn every_asset_plans_and_masks_are_read() {
                 continue;
             }
             let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
-            assert!(code == 0 || code == 3, "{}: exit {code}: {err}", p.display());
+            assert!(
+                code == 0 || code == 3,
+                "{}: exit {code}: {err}",
+                p.display()
+            );
             assert!(out.contains("pivots"), "{out}");
         }
     }
@@ -132,13 +211,23 @@ fn exact_equals_exhaustive_on_every_asset_for_3_and_4_fingers() {
     let mut checked = 0;
     for sub in ["shapes", "shape-structure", "masks"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
-            let Ok(shape) = caging_planner::input::load_shape(&e.path()) else { continue };
+            let Ok(shape) = caging_planner::input::load_shape(&e.path()) else {
+                continue;
+            };
             for n in [3, 4] {
-                let p = |solver| PlanParams { min_fingers: n, max_fingers: n, solver, ..PlanParams::default() };
+                let p = |solver| PlanParams {
+                    min_fingers: n,
+                    max_fingers: n,
+                    solver,
+                    ..PlanParams::default()
+                };
                 let a = plan(&shape, &p(SolverKind::Exhaustive)).unwrap();
                 let b = plan(&shape, &p(SolverKind::Exact)).unwrap();
                 let key = |r: &caging_planner::plan::PlanReport| {
-                    (r.attempts[0].global_max.map(f64::to_bits), r.plan().map(|p| (p.margin.to_bits(), p.scatter.to_bits())))
+                    (
+                        r.attempts[0].global_max.map(f64::to_bits),
+                        r.plan().map(|p| (p.margin.to_bits(), p.scatter.to_bits())),
+                    )
                 };
                 assert_eq!(key(&a), key(&b), "{} n={n}", e.path().display());
                 checked += 1;

@@ -3,6 +3,10 @@
 //! spawn it without depending on whether `target/debug/caging` was built, or is stale.
 
 fn main() {
-    let code = caging_app::cli::run(std::env::args_os().collect(), &mut std::io::stdout(), &mut std::io::stderr());
+    let code = caging_app::cli::run(
+        std::env::args_os().collect(),
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
     std::process::exit(code);
 }

@@ -22,22 +22,36 @@ pub struct Output {
 impl Output {
     /// The standard output parsed as JSON; panics with stderr on failure.
     pub fn json(&self) -> serde_json::Value {
-        serde_json::from_str(&self.stdout)
-            .unwrap_or_else(|e| panic!("stdout is not JSON ({e}); exit {}, stderr: {}", self.code, self.stderr))
+        serde_json::from_str(&self.stdout).unwrap_or_else(|e| {
+            panic!(
+                "stdout is not JSON ({e}); exit {}, stderr: {}",
+                self.code, self.stderr
+            )
+        })
     }
 }
 
 /// Runs `caging ARGS…` in-process through `caging_app::cli::run`.
 pub fn caging<S: AsRef<str>>(args: &[S]) -> Output {
-    let argv: Vec<OsString> = std::iter::once("caging").chain(args.iter().map(AsRef::as_ref)).map(OsString::from).collect();
+    let argv: Vec<OsString> = std::iter::once("caging")
+        .chain(args.iter().map(AsRef::as_ref))
+        .map(OsString::from)
+        .collect();
     let (mut out, mut err) = (Vec::new(), Vec::new());
     let code = caging_app::cli::run(argv, &mut out, &mut err);
-    Output { code, stdout: String::from_utf8_lossy(&out).into_owned(), stderr: String::from_utf8_lossy(&err).into_owned() }
+    Output {
+        code,
+        stdout: String::from_utf8_lossy(&out).into_owned(),
+        stderr: String::from_utf8_lossy(&err).into_owned(),
+    }
 }
 
 /// The workspace root (`tests/..`).
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ has a parent")
+        .to_path_buf()
 }
 
 /// A fresh scratch directory, removed when dropped.
@@ -49,7 +63,8 @@ impl TempDir {
     /// Creates `$TMPDIR/caging-e2e-<pid>-<n>-<label>`.
     pub fn new(label: &str) -> Self {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("caging-e2e-{}-{n}-{label}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("caging-e2e-{}-{n}-{label}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("create scratch dir");
         Self(dir)
@@ -69,7 +84,12 @@ impl TempDir {
     pub fn files(&self) -> Vec<String> {
         let mut names: Vec<String> = std::fs::read_dir(&self.0)
             .expect("read scratch dir")
-            .map(|e| e.expect("dir entry").file_name().to_string_lossy().into_owned())
+            .map(|e| {
+                e.expect("dir entry")
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned()
+            })
             .collect();
         names.sort();
         names

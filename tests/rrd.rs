@@ -56,7 +56,11 @@ fn store_rows(store: &ChunkStore) -> (Vec<Row>, BTreeMap<String, TimeType>) {
     let mut rows = Vec::new();
     let mut timelines = BTreeMap::new();
     for chunk in store.iter_physical_chunks() {
-        let entity = chunk.entity_path().to_string().trim_start_matches('/').to_string();
+        let entity = chunk
+            .entity_path()
+            .to_string()
+            .trim_start_matches('/')
+            .to_string();
         for (name, column) in chunk.timelines() {
             timelines.insert(name.as_str().to_string(), column.timeline().typ());
         }
@@ -75,7 +79,13 @@ fn store_rows(store: &ChunkStore) -> (Vec<Row>, BTreeMap<String, TimeType>) {
                 .collect();
             let order = row_id.as_u128();
             let order = ((order >> 64) as u64, order as u64);
-            rows.push(Row { entity: entity.clone(), is_static: chunk.is_static(), times, components, order });
+            rows.push(Row {
+                entity: entity.clone(),
+                is_static: chunk.is_static(),
+                times,
+                components,
+                order,
+            });
         }
     }
     rows.sort_by_key(|r| r.order);
@@ -93,7 +103,11 @@ impl Recording {
             engine.engine.with(|store, _cache| match store_id.kind() {
                 StoreKind::Recording => {
                     let (rows, timelines) = store_rows(store);
-                    recording.get_or_insert(Vec::new()).push((store_id.application_id().to_string(), rows, timelines));
+                    recording.get_or_insert(Vec::new()).push((
+                        store_id.application_id().to_string(),
+                        rows,
+                        timelines,
+                    ));
                 }
                 StoreKind::Blueprint => {
                     for row in store_rows(store).0 {
@@ -104,17 +118,31 @@ impl Recording {
                 }
             });
         }
-        let mut stores = recording.ok_or_else(|| format!("{}: no recording store", path.display()))?;
+        let mut stores =
+            recording.ok_or_else(|| format!("{}: no recording store", path.display()))?;
         if stores.len() != 1 {
-            return Err(format!("{}: {} recording stores, expected 1", path.display(), stores.len()));
+            return Err(format!(
+                "{}: {} recording stores, expected 1",
+                path.display(),
+                stores.len()
+            ));
         }
         let (app_id, rows, timelines) = stores.remove(0);
-        Ok(Self { app_id, rows, timelines, blueprint_views })
+        Ok(Self {
+            app_id,
+            rows,
+            timelines,
+            blueprint_views,
+        })
     }
 
     /// Entity paths with at least one row (Rerun's own `__properties` excluded).
     pub fn entities(&self) -> BTreeSet<&str> {
-        self.rows.iter().map(|r| r.entity.as_str()).filter(|e| !e.starts_with("__")).collect()
+        self.rows
+            .iter()
+            .map(|r| r.entity.as_str())
+            .filter(|e| !e.starts_with("__"))
+            .collect()
     }
 
     /// Rows of `entity`, in logging order.
@@ -125,7 +153,12 @@ impl Recording {
     /// The single row of `entity`; panics with the entity's name otherwise.
     pub fn only(&self, entity: &str) -> &Row {
         let rows = self.rows_of(entity);
-        assert_eq!(rows.len(), 1, "{entity}: expected exactly one row, found {}", rows.len());
+        assert_eq!(
+            rows.len(),
+            1,
+            "{entity}: expected exactly one row, found {}",
+            rows.len()
+        );
         rows[0]
     }
 
@@ -138,8 +171,11 @@ impl Recording {
             .iter()
             .filter(|r| !r.entity.starts_with("__"))
             .flat_map(|r| {
-                let times: Vec<(String, i64)> = r.times.iter().map(|(k, v)| (k.clone(), *v)).collect();
-                r.components.iter().map(move |(c, a)| (r.entity.clone(), times.clone(), c.clone(), a.clone()))
+                let times: Vec<(String, i64)> =
+                    r.times.iter().map(|(k, v)| (k.clone(), *v)).collect();
+                r.components
+                    .iter()
+                    .map(move |(c, a)| (r.entity.clone(), times.clone(), c.clone(), a.clone()))
             })
             .collect();
         // Stable: rows with an equal key stay in logging order.
@@ -149,11 +185,15 @@ impl Recording {
 }
 
 fn decode<C: Loggable>(row: &Row, component: &str) -> Vec<C> {
-    let array = row
-        .components
-        .get(component)
-        .unwrap_or_else(|| panic!("{}: no component {component} (has {:?})", row.entity, row.components.keys()));
-    C::from_arrow(array).unwrap_or_else(|e| panic!("{}: {component} does not decode: {e}", row.entity))
+    let array = row.components.get(component).unwrap_or_else(|| {
+        panic!(
+            "{}: no component {component} (has {:?})",
+            row.entity,
+            row.components.keys()
+        )
+    });
+    C::from_arrow(array)
+        .unwrap_or_else(|e| panic!("{}: {component} does not decode: {e}", row.entity))
 }
 
 impl Row {
@@ -169,7 +209,10 @@ impl Row {
 
     /// `Points2D:positions`.
     pub fn positions(&self) -> Vec<[f32; 2]> {
-        decode::<components::Position2D>(self, "Points2D:positions").into_iter().map(|p| p.0 .0).collect()
+        decode::<components::Position2D>(self, "Points2D:positions")
+            .into_iter()
+            .map(|p| p.0 .0)
+            .collect()
     }
 
     /// `LineStrips2D:strips`.
@@ -182,7 +225,10 @@ impl Row {
 
     /// `Arrows2D:vectors`.
     pub fn vectors(&self) -> Vec<[f32; 2]> {
-        decode::<components::Vector2D>(self, "Arrows2D:vectors").into_iter().map(|v| v.0 .0).collect()
+        decode::<components::Vector2D>(self, "Arrows2D:vectors")
+            .into_iter()
+            .map(|v| v.0 .0)
+            .collect()
     }
 
     /// The single value of `Scalars:scalars`.
@@ -194,16 +240,25 @@ impl Row {
 
     /// Text components (`TextDocument:text`, `TextLog:text`, `Points2D:labels`, …).
     pub fn texts(&self, component: &str) -> Vec<String> {
-        decode::<components::Text>(self, component).into_iter().map(|t| t.0.to_string()).collect()
+        decode::<components::Text>(self, component)
+            .into_iter()
+            .map(|t| t.0.to_string())
+            .collect()
     }
 
     /// Radii of `Points2D:radii` (negative: UI points).
     pub fn radii(&self, component: &str) -> Vec<f32> {
-        decode::<components::Radius>(self, component).into_iter().map(|r| r.0 .0).collect()
+        decode::<components::Radius>(self, component)
+            .into_iter()
+            .map(|r| r.0 .0)
+            .collect()
     }
 
     /// Colours of `component` as RGBA.
     pub fn colors(&self, component: &str) -> Vec<[u8; 4]> {
-        decode::<components::Color>(self, component).into_iter().map(|c| c.to_array()).collect()
+        decode::<components::Color>(self, component)
+            .into_iter()
+            .map(|c| c.to_array())
+            .collect()
     }
 }

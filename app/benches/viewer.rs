@@ -33,7 +33,9 @@ fn drag_and_replan(c: &mut Criterion) {
             black_box(fingers.geometry.evaluation.margin)
         })
     });
-    c.bench_function("replan_48_pivots", |b| b.iter(|| black_box(analyse(&shape, &params, None).unwrap())));
+    c.bench_function("replan_48_pivots", |b| {
+        b.iter(|| black_box(analyse(&shape, &params, None).unwrap()))
+    });
 }
 
 /// A star-shaped outline with `n` vertices (concave, about 0.1 units across).
@@ -55,11 +57,17 @@ fn canvas_frame(c: &mut Criterion) {
     let a = session.analysis.as_ref().unwrap();
     assert_eq!(a.report.cloud.len(), 2000);
     assert!(session.fingers.is_some(), "the wobbly shape is caged");
-    let settings = Settings { stage: ViewStage::Plan, ..Settings::default() };
+    let settings = Settings {
+        stage: ViewStage::Plan,
+        ..Settings::default()
+    };
     let ctx = egui::Context::default();
     let mut view = CanvasView::default();
     let input = || egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1000.0, 800.0))),
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(1000.0, 800.0),
+        )),
         ..Default::default()
     };
     let mut frame = || {
@@ -72,16 +80,27 @@ fn canvas_frame(c: &mut Criterion) {
     };
     let meshes = frame();
     assert!(!meshes.is_empty());
-    c.bench_function("canvas_frame_2000_points_all_layers", |b| b.iter(|| black_box(frame())));
+    c.bench_function("canvas_frame_2000_points_all_layers", |b| {
+        b.iter(|| black_box(frame()))
+    });
 }
 
 /// The whole window (all panels and the canvas) through egui_kittest without a renderer.
 fn app_frame(c: &mut Criterion) {
     let shape = wobbly(2000);
-    let mut app = caging_app::viewer::ViewerApp::new(Settings { stage: ViewStage::Plan, ..Settings::default() }, None);
+    let mut app = caging_app::viewer::ViewerApp::new(
+        Settings {
+            stage: ViewStage::Plan,
+            ..Settings::default()
+        },
+        None,
+    );
     app.session = Session::new(ShapeSource::Builtin("wobbly".into()), shape.clone());
-    app.session.install(analyse(&shape, &PlanParams::default(), None));
-    let mut h = egui_kittest::Harness::builder().with_size(egui::vec2(1360.0, 860.0)).build_eframe(|_cc| app);
+    app.session
+        .install(analyse(&shape, &PlanParams::default(), None));
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1360.0, 860.0))
+        .build_eframe(|_cc| app);
     h.run_steps(3);
     assert_eq!(h.state().session.shape.name, "wobbly");
     c.bench_function("app_frame_2000_points_all_layers", |b| b.iter(|| h.step()));

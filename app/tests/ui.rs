@@ -21,7 +21,10 @@ static GL: std::sync::Once = std::sync::Once::new();
 fn harness(stage: ViewStage, wgpu: bool) -> Harness<'static, ViewerApp> {
     // Every test here renders with wgpu's GL backend (llvmpipe through EGL on CI).
     GL.call_once(|| std::env::set_var("WGPU_BACKEND", "gl"));
-    let settings = Settings { stage, ..Settings::default() };
+    let settings = Settings {
+        stage,
+        ..Settings::default()
+    };
     let mut app = ViewerApp::new(settings, None);
     app.session.show_timings = false;
     let builder = Harness::builder().with_size(egui::vec2(SIZE[0], SIZE[1]));
@@ -32,7 +35,11 @@ fn harness(stage: ViewStage, wgpu: bool) -> Harness<'static, ViewerApp> {
 }
 
 fn expected_margin() -> f64 {
-    plan(&builtin::polygon(), &PlanParams::default()).unwrap().plan().unwrap().margin
+    plan(&builtin::polygon(), &PlanParams::default())
+        .unwrap()
+        .plan()
+        .unwrap()
+        .margin
 }
 
 #[test]
@@ -65,8 +72,21 @@ fn stepper_visits_every_stage() {
 #[test]
 fn dragging_a_finger_changes_the_margin() {
     let mut h = harness(ViewStage::Plan, false);
-    let before = h.state().session.fingers.as_ref().unwrap().geometry.evaluation.margin.unwrap();
-    let start = h.state().canvas.finger_screen_pos(&h.state().session, 0).expect("finger 0 drawn");
+    let before = h
+        .state()
+        .session
+        .fingers
+        .as_ref()
+        .unwrap()
+        .geometry
+        .evaluation
+        .margin
+        .unwrap();
+    let start = h
+        .state()
+        .canvas
+        .finger_screen_pos(&h.state().session, 0)
+        .expect("finger 0 drawn");
     h.hover_at(start);
     h.drag_at(start);
     h.run_steps(1);
@@ -80,7 +100,11 @@ fn dragging_a_finger_changes_the_margin() {
     let f = h.state().session.fingers.as_ref().unwrap();
     assert_eq!(f.source, FingerSource::Dragged);
     let after = f.geometry.evaluation.margin;
-    assert_ne!(after, Some(before), "the margin must change when a finger moves");
+    assert_ne!(
+        after,
+        Some(before),
+        "the margin must change when a finger moves"
+    );
     match after {
         Some(m) => drop(h.get_by_label_contains(&format!("shown margin b = {m:.6} m"))),
         None => drop(h.get_by_label_contains("shown margin: none (no closure)")),
@@ -100,7 +124,13 @@ fn replay_runs_off_the_ui_thread_and_shows_its_verdict() {
         h.step();
     }
     h.run_steps(2);
-    let run = h.state().session.replay.clone().expect("a replay").expect("the replay ran");
+    let run = h
+        .state()
+        .session
+        .replay
+        .clone()
+        .expect("a replay")
+        .expect("the replay ran");
     h.get_by_label_contains(&format!("verdict: {}", run.result.outcome.name()));
     // Scrub to the middle: the shown time follows.
     let mid = run.result.frames[run.result.frames.len() / 2].time;
@@ -111,12 +141,17 @@ fn replay_runs_off_the_ui_thread_and_shows_its_verdict() {
 
 #[test]
 fn ga_generations_drive_the_slider_and_the_plot() {
-    let mut settings = Settings { stage: ViewStage::Search, ..Settings::default() };
+    let mut settings = Settings {
+        stage: ViewStage::Search,
+        ..Settings::default()
+    };
     settings.params.solver = caging_planner::search::SolverKind::Ga;
     let app = ViewerApp::new(settings, None);
     let n = app.session.analysis.as_ref().unwrap().generations.len();
     assert!(n > 1, "the GA reported its generations");
-    let mut h = Harness::builder().with_size(egui::vec2(SIZE[0], SIZE[1])).build_eframe(|_cc| app);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(SIZE[0], SIZE[1]))
+        .build_eframe(|_cc| app);
     h.run_steps(3);
     h.get_by_label("GA generations");
     h.state_mut().queue(Command::SetGeneration(0));
@@ -142,7 +177,11 @@ fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
     h.run_steps(2);
     assert!(!h.state().busy());
     h.get_by_label_contains("planning cancelled");
-    assert_eq!(h.state().session.analysis.as_ref().unwrap().report.solver, before, "the previous plan stays");
+    assert_eq!(
+        h.state().session.analysis.as_ref().unwrap().report.solver,
+        before,
+        "the previous plan stays"
+    );
     // Re-plan again and wait: the GA's generations arrive.
     h.key_press(egui::Key::R);
     h.run_steps(1);
@@ -160,7 +199,15 @@ fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
 #[test]
 fn clicking_a_candidate_row_shows_that_set() {
     let mut h = harness(ViewStage::Search, false);
-    let rows = h.state().session.analysis.as_ref().unwrap().candidates.clone().unwrap();
+    let rows = h
+        .state()
+        .session
+        .analysis
+        .as_ref()
+        .unwrap()
+        .candidates
+        .clone()
+        .unwrap();
     assert!(rows.len() > 3);
     h.get_by_label(&format!("{:?}", rows[2].fingers)).click();
     h.run_steps(2);
@@ -168,26 +215,35 @@ fn clicking_a_candidate_row_shows_that_set() {
     assert_eq!(f.source, FingerSource::Candidate(2));
     assert_eq!(h.state().settings.stage, ViewStage::Plan);
     let m = f.geometry.evaluation.margin.unwrap();
-    assert!((m - rows[2].margin).abs() < 1e-12, "the planner's margin of the shown set");
+    assert!(
+        (m - rows[2].margin).abs() < 1e-12,
+        "the planner's margin of the shown set"
+    );
     h.get_by_label_contains(&format!("shown margin b = {m:.6} m"));
 }
 
 #[test]
 fn the_file_dialog_opens_a_typed_path() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/rectangle.json");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/rectangle.json");
     if !path.exists() {
         return; // the assets are the lead's; the built-in list is tested elsewhere
     }
     let mut h = harness(ViewStage::Plan, false);
     h.get_by_label("Open file…").click();
     h.run_steps(4); // a new window is laid out invisibly on its first frame
-    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").focus();
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path")
+        .focus();
     h.run_steps(1);
-    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path").type_text(path.to_str().unwrap());
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "path")
+        .type_text(path.to_str().unwrap());
     h.run_steps(1);
     h.get_by_label("Open").click();
     h.run_steps(3);
-    assert_eq!(h.state().session.source, caging_app::viewer::ShapeSource::File(path.clone()));
+    assert_eq!(
+        h.state().session.source,
+        caging_app::viewer::ShapeSource::File(path.clone())
+    );
     assert!(h.state().session.analysis.is_some());
     h.get_by_label_contains("opened rectangle.json");
 }
@@ -212,10 +268,16 @@ fn a_bad_file_shows_its_error_and_keeps_the_shape() {
     let bad = dir.join("broken.json");
     std::fs::write(&bad, "{\"name\": \"x\", \"outer\": [[0, 0], [1, 0]]").unwrap();
     let mut h = harness(ViewStage::Plan, false);
-    h.input_mut().dropped_files.push(std::sync::Arc::new(DroppedPath(bad.clone())));
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedPath(bad.clone())));
     h.run_steps(3);
     h.get_by_label_contains("could not open broken.json");
-    assert_eq!(h.state().session.shape.name, "polygon", "the last good shape stays");
+    assert_eq!(
+        h.state().session.shape.name,
+        "polygon",
+        "the last good shape stays"
+    );
     assert!(h.state().session.analysis.is_some());
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -226,13 +288,19 @@ fn plan_json_export_reads_back() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("polygon.plan.json");
     let mut h = harness(ViewStage::Plan, false);
-    h.state_mut().queue(Command::Export(ExportKind::PlanJson, path.clone()));
+    h.state_mut()
+        .queue(Command::Export(ExportKind::PlanJson, path.clone()));
     h.run_steps(2);
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(v["schema"], "caging.plan/1");
     // serde_json's default float parsing may differ from the written value in the last bit.
     let m = v["result"]["margin"].as_f64().unwrap();
-    assert!((m - expected_margin()).abs() <= 1e-15 * m.abs(), "{m} vs {}", expected_margin());
+    assert!(
+        (m - expected_margin()).abs() <= 1e-15 * m.abs(),
+        "{m} vs {}",
+        expected_margin()
+    );
     h.get_by_label_contains("wrote");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -243,13 +311,20 @@ fn recording_export_reads_back() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("polygon.rrd");
     let mut h = harness(ViewStage::Plan, false);
-    h.state_mut().queue(Command::Export(ExportKind::Recording, path.clone()));
+    h.state_mut()
+        .queue(Command::Export(ExportKind::Recording, path.clone()));
     h.run_steps(2);
     let status = h.state().status.clone().unwrap();
     assert!(!status.error, "{}", status.text);
     assert!(std::fs::metadata(&path).unwrap().len() > 0);
     let entities = recorded_entities(&path);
-    for e in ["shape/outline", "pivots", "cspace/difference_body", "plan/fingers", "plan/summary"] {
+    for e in [
+        "shape/outline",
+        "pivots",
+        "cspace/difference_body",
+        "plan/fingers",
+        "plan/summary",
+    ] {
         assert!(entities.contains(e), "{e} missing from {entities:?}");
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -261,14 +336,20 @@ fn canvas_png_export_writes_the_canvas() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("polygon.png");
     let mut h = harness(ViewStage::Plan, true);
-    h.state_mut().queue(Command::Export(ExportKind::CanvasPng, path.clone()));
+    h.state_mut()
+        .queue(Command::Export(ExportKind::CanvasPng, path.clone()));
     h.run_steps(4);
     let (rect, _) = h.state().canvas.last.unwrap();
     let img = image::open(&path).expect("the canvas PNG").to_rgba8();
     // The capture has the canvas size of its frame; the status line shown afterwards takes a
     // few pixels of height.
     assert_eq!(img.width(), rect.width().round() as u32);
-    assert!((img.height() as f32 - rect.height()).abs() <= 12.0, "{} vs {}", img.height(), rect.height());
+    assert!(
+        (img.height() as f32 - rect.height()).abs() <= 12.0,
+        "{} vs {}",
+        img.height(),
+        rect.height()
+    );
     h.get_by_label_contains("wrote");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -284,7 +365,13 @@ fn recorded_entities(path: &std::path::Path) -> std::collections::BTreeSet<Strin
         if id.kind() == rerun::StoreKind::Recording {
             engine.engine.with(|store, _| {
                 for chunk in store.iter_physical_chunks() {
-                    out.insert(chunk.entity_path().to_string().trim_start_matches('/').to_string());
+                    out.insert(
+                        chunk
+                            .entity_path()
+                            .to_string()
+                            .trim_start_matches('/')
+                            .to_string(),
+                    );
                 }
             });
         }

@@ -18,20 +18,35 @@ use std::hint::black_box;
 
 fn table(pivots: usize) -> PairTable {
     let shape = builtin::polygon();
-    let hull = caging_planner::hull::RoundedConvex::polygon(caging_planner::hull::convex_hull(&shape.outer_polygon(96)));
+    let hull = caging_planner::hull::RoundedConvex::polygon(caging_planner::hull::convex_hull(
+        &shape.outer_polygon(96),
+    ));
     let p = resample_pivots(&hull, first_vertex(&shape), pivots, 0.0);
     PairTable::new(&hull.difference_body(), &p, hull.perimeter())
 }
 
 fn plan_budget(c: &mut Criterion) {
     let shape = builtin::polygon();
-    let exh = PlanParams { solver: SolverKind::Exhaustive, ..PlanParams::default() };
-    let ex = PlanParams { solver: SolverKind::Exact, ..PlanParams::default() };
+    let exh = PlanParams {
+        solver: SolverKind::Exhaustive,
+        ..PlanParams::default()
+    };
+    let ex = PlanParams {
+        solver: SolverKind::Exact,
+        ..PlanParams::default()
+    };
     let a = plan(&shape, &exh).unwrap();
     let b = plan(&shape, &ex).unwrap();
-    assert_eq!(a.plan().unwrap().margin.to_bits(), b.plan().unwrap().margin.to_bits());
-    c.bench_function("plan/polygon_48_exhaustive", |bch| bch.iter(|| plan(black_box(&shape), &exh).unwrap()));
-    c.bench_function("exact/polygon_48_n4", |bch| bch.iter(|| plan(black_box(&shape), &ex).unwrap()));
+    assert_eq!(
+        a.plan().unwrap().margin.to_bits(),
+        b.plan().unwrap().margin.to_bits()
+    );
+    c.bench_function("plan/polygon_48_exhaustive", |bch| {
+        bch.iter(|| plan(black_box(&shape), &exh).unwrap())
+    });
+    c.bench_function("exact/polygon_48_n4", |bch| {
+        bch.iter(|| plan(black_box(&shape), &ex).unwrap())
+    });
 }
 
 fn exact_1000(c: &mut Criterion) {
@@ -52,11 +67,20 @@ fn exact_1000(c: &mut Criterion) {
 fn ga_500(c: &mut Criterion) {
     let t = table(500);
     let best = exact::max_margin(&t, 4).unwrap().margin;
-    let got = Ga::new(GaParams::default()).max_margin(&t, 4, &mut ()).unwrap().margin;
+    let got = Ga::new(GaParams::default())
+        .max_margin(&t, 4, &mut ())
+        .unwrap()
+        .margin;
     assert!(got >= 0.99 * best, "GA reached {got} of {best}");
     let mut g = c.benchmark_group("ga");
     g.sample_size(20);
-    g.bench_function("polygon_500_n4", |bch| bch.iter(|| Ga::new(GaParams::default()).max_margin(black_box(&t), 4, &mut ()).unwrap()));
+    g.bench_function("polygon_500_n4", |bch| {
+        bch.iter(|| {
+            Ga::new(GaParams::default())
+                .max_margin(black_box(&t), 4, &mut ())
+                .unwrap()
+        })
+    });
     g.finish();
 }
 

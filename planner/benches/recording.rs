@@ -27,8 +27,17 @@ use std::path::{Path, PathBuf};
 
 /// GA of exactly 100 generations per phase (stagnation never stops it earlier).
 fn params() -> PlanParams {
-    let ga = GaParams { generations: 100, stagnation: 101, ..GaParams::default() };
-    PlanParams { solver: SolverKind::Ga, pivots: 48, ga, ..PlanParams::default() }
+    let ga = GaParams {
+        generations: 100,
+        stagnation: 101,
+        ..GaParams::default()
+    };
+    PlanParams {
+        solver: SolverKind::Ga,
+        pivots: 48,
+        ga,
+        ..PlanParams::default()
+    }
 }
 
 /// Every event of one plan, to replay into a recorder.
@@ -107,8 +116,15 @@ fn recording_budget(c: &mut Criterion) {
     let report = plan_with_recorder(&shape, &p, &mut events).unwrap();
     let margin = report.plan().unwrap().margin;
     let n = events.generations.len();
-    assert!(n >= 202 && n % 101 == 0, "generations 0..=100 in each phase, two phases per accepted attempt: {n}");
-    assert_eq!(recorded_plan(&shape, &p, &path).to_bits(), margin.to_bits(), "recording changes nothing");
+    assert!(
+        n >= 202 && n % 101 == 0,
+        "generations 0..=100 in each phase, two phases per accepted attempt: {n}"
+    );
+    assert_eq!(
+        recorded_plan(&shape, &p, &path).to_bits(),
+        margin.to_bits(),
+        "recording changes nothing"
+    );
     println!(
         "recording: {} generations, {} bytes",
         events.generations.len(),
@@ -119,8 +135,12 @@ fn recording_budget(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("recording");
     g.sample_size(20);
-    g.bench_function("plan_ga100", |b| b.iter(|| plan(black_box(&shape), &p).unwrap()));
-    g.bench_function("plan_ga100_rrd", |b| b.iter(|| recorded_plan(black_box(&shape), &p, &path)));
+    g.bench_function("plan_ga100", |b| {
+        b.iter(|| plan(black_box(&shape), &p).unwrap())
+    });
+    g.bench_function("plan_ga100_rrd", |b| {
+        b.iter(|| recorded_plan(black_box(&shape), &p, &path))
+    });
     g.bench_function("write_only", |b| {
         b.iter(|| {
             let mut rec = RrdRecorder::create(&path, "caging_bench").unwrap();
@@ -149,7 +169,12 @@ fn breakdown(events: &Events, path: &Path) {
         finish += t.elapsed();
     }
     let ms = |d: Duration| d.as_secs_f64() * 1e3 / f64::from(runs);
-    println!("recording breakdown (mean of {runs}): create {:.2} ms, events {:.2} ms, finish {:.2} ms", ms(create), ms(log), ms(finish));
+    println!(
+        "recording breakdown (mean of {runs}): create {:.2} ms, events {:.2} ms, finish {:.2} ms",
+        ms(create),
+        ms(log),
+        ms(finish)
+    );
 }
 
 criterion_group!(benches, recording_budget);

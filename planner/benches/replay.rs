@@ -11,16 +11,40 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn one_replay(c: &mut Criterion) {
-    let report = plan(&builtin::polygon(), &PlanParams { finger_radius: 0.01, ..PlanParams::default() }).unwrap();
-    let quiet = ReplayParams { omega: 0.125, probes: caging_planner::replay::ProbeParams::none(), ..ReplayParams::default() };
+    let report = plan(
+        &builtin::polygon(),
+        &PlanParams {
+            finger_radius: 0.01,
+            ..PlanParams::default()
+        },
+    )
+    .unwrap();
+    let quiet = ReplayParams {
+        omega: 0.125,
+        probes: caging_planner::replay::ProbeParams::none(),
+        ..ReplayParams::default()
+    };
     let r = replay(&report, &quiet, &mut ()).unwrap();
-    assert!(matches!(r.outcome, ReplayOutcome::Immobilised { .. }), "{}", r.outcome);
-    let disturbed = ReplayParams { omega: 0.125, error: PerceptionError::table2(), seed: 3, ..ReplayParams::default() };
+    assert!(
+        matches!(r.outcome, ReplayOutcome::Immobilised { .. }),
+        "{}",
+        r.outcome
+    );
+    let disturbed = ReplayParams {
+        omega: 0.125,
+        error: PerceptionError::table2(),
+        seed: 3,
+        ..ReplayParams::default()
+    };
     let r = replay(&report, &disturbed, &mut ()).unwrap();
     assert!(!r.outcome.escaped(), "{}", r.outcome);
     let mut g = c.benchmark_group("replay");
-    g.bench_function("polygon ω=1/8 quiet", |b| b.iter(|| replay(black_box(&report), &quiet, &mut ()).unwrap()));
-    g.bench_function("polygon ω=1/8 disturbed", |b| b.iter(|| replay(black_box(&report), &disturbed, &mut ()).unwrap()));
+    g.bench_function("polygon ω=1/8 quiet", |b| {
+        b.iter(|| replay(black_box(&report), &quiet, &mut ()).unwrap())
+    });
+    g.bench_function("polygon ω=1/8 disturbed", |b| {
+        b.iter(|| replay(black_box(&report), &disturbed, &mut ()).unwrap())
+    });
     g.finish();
 }
 
@@ -30,11 +54,19 @@ fn full_table2(c: &mut Criterion) {
     assert_eq!(rows.len(), 3);
     for row in &rows {
         assert!(row.cells.iter().all(|c| c.tally.trials == 50));
-        assert!(row.cells.last().unwrap().tally.pass(), "{} at ω = 1/10", row.target);
+        assert!(
+            row.cells.last().unwrap().tally.pass(),
+            "{} at ω = 1/10",
+            row.target
+        );
     }
     let mut g = c.benchmark_group("table2");
-    g.sample_size(10).warm_up_time(Duration::from_millis(1)).measurement_time(Duration::from_secs(1));
-    g.bench_function("50 trials per cell, all cores", |b| b.iter(|| table2(black_box(&params)).unwrap()));
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(1))
+        .measurement_time(Duration::from_secs(1));
+    g.bench_function("50 trials per cell, all cores", |b| {
+        b.iter(|| table2(black_box(&params)).unwrap())
+    });
     g.finish();
 }
 

@@ -20,7 +20,11 @@ pub struct BoundaryParams {
 
 impl Default for BoundaryParams {
     fn default() -> Self {
-        Self { k1: 3, k2: 9, circle_vertices: 96 }
+        Self {
+            k1: 3,
+            k2: 9,
+            circle_vertices: 96,
+        }
     }
 }
 
@@ -56,12 +60,22 @@ impl BoundaryCloud {
             Outline::Circle { center, .. } => {
                 let points = shape.outer_polygon(params.circle_vertices);
                 let normals = points.iter().map(|p| (p - center).normalize()).collect();
-                Self { points, normals, estimate: NormalEstimate::Exact }
+                Self {
+                    points,
+                    normals,
+                    estimate: NormalEstimate::Exact,
+                }
             }
-            Outline::Polygon { outer, traced: false, .. } => Self::exact(outer.clone()),
-            Outline::Polygon { outer, traced: true, .. } => {
-                Self::k_curvature(outer.clone(), params.k1, params.k2)
-            }
+            Outline::Polygon {
+                outer,
+                traced: false,
+                ..
+            } => Self::exact(outer.clone()),
+            Outline::Polygon {
+                outer,
+                traced: true,
+                ..
+            } => Self::k_curvature(outer.clone(), params.k1, params.k2),
         }
     }
 
@@ -75,7 +89,11 @@ impl BoundaryCloud {
                 bisector(prev, next)
             })
             .collect();
-        Self { points, normals, estimate: NormalEstimate::Exact }
+        Self {
+            points,
+            normals,
+            estimate: NormalEstimate::Exact,
+        }
     }
 
     /// K-curvature normals of a CCW cloud with offsets `k1 < k2` (clamped to the cloud size).
@@ -87,7 +105,11 @@ impl BoundaryCloud {
             let d = points[(i + k) % n] - points[(i + n - k % n) % n];
             let v = Vec2::new(d.y, -d.x);
             let len = v.norm();
-            if len > 0.0 { v / len } else { Vec2::zeros() }
+            if len > 0.0 {
+                v / len
+            } else {
+                Vec2::zeros()
+            }
         };
         let normals = (0..n)
             .map(|i| {
@@ -100,7 +122,11 @@ impl BoundaryCloud {
                 }
             })
             .collect();
-        Self { points, normals, estimate: NormalEstimate::KCurvature { k1, k2 } }
+        Self {
+            points,
+            normals,
+            estimate: NormalEstimate::KCurvature { k1, k2 },
+        }
     }
 
     /// Length of the closed boundary polyline.
@@ -123,7 +149,11 @@ impl BoundaryCloud {
 pub fn bisector(a: Vec2, b: Vec2) -> Vec2 {
     let s = a + b;
     let len = s.norm();
-    if len > 1e-12 { s / len } else { a }
+    if len > 1e-12 {
+        s / len
+    } else {
+        a
+    }
 }
 
 #[cfg(test)]

@@ -21,7 +21,11 @@ pub struct ConvexifyParams {
 
 impl Default for ConvexifyParams {
     fn default() -> Self {
-        Self { traced_epsilon_px: 1.0, polygon_epsilon_rel: 0.0, min_solidity: 0.9 }
+        Self {
+            traced_epsilon_px: 1.0,
+            polygon_epsilon_rel: 0.0,
+            min_solidity: 0.9,
+        }
     }
 }
 
@@ -33,7 +37,11 @@ pub fn douglas_peucker_ring(ring: &[Vec2], epsilon: f64) -> Vec<Vec2> {
         return ring.to_vec();
     }
     let far = (1..n)
-        .max_by(|&a, &b| (ring[a] - ring[0]).norm_squared().total_cmp(&(ring[b] - ring[0]).norm_squared()))
+        .max_by(|&a, &b| {
+            (ring[a] - ring[0])
+                .norm_squared()
+                .total_cmp(&(ring[b] - ring[0]).norm_squared())
+        })
         .expect("ring has points");
     let mut keep = vec![false; n];
     keep[0] = true;
@@ -41,7 +49,11 @@ pub fn douglas_peucker_ring(ring: &[Vec2], epsilon: f64) -> Vec<Vec2> {
     mark(ring, 0, far, epsilon, &mut keep);
     mark_wrap(ring, far, epsilon, &mut keep);
     let out: Vec<Vec2> = (0..n).filter(|&i| keep[i]).map(|i| ring[i]).collect();
-    if out.len() < 3 { ring.to_vec() } else { out }
+    if out.len() < 3 {
+        ring.to_vec()
+    } else {
+        out
+    }
 }
 
 fn mark(ring: &[Vec2], a: usize, b: usize, eps: f64, keep: &mut [bool]) {

@@ -33,7 +33,12 @@ impl PairTable {
 
     /// A table from positions, unwrapped normal angles (non-decreasing, spanning less than a
     /// turn) and any slack function; used for synthetic cases in tests and benchmarks.
-    pub fn from_fn(positions: &[Vec2], angles: &[f64], scale: f64, slack: impl Fn(usize, usize) -> f64) -> Self {
+    pub fn from_fn(
+        positions: &[Vec2],
+        angles: &[f64],
+        scale: f64,
+        slack: impl Fn(usize, usize) -> f64,
+    ) -> Self {
         let n = positions.len();
         let mut t = Self {
             n,
@@ -45,7 +50,13 @@ impl PairTable {
         };
         for i in 0..n {
             for j in 0..n {
-                let e = if i == j { f64::NEG_INFINITY } else if j < i { t.slack[j * n + i] } else { slack(i, j) };
+                let e = if i == j {
+                    f64::NEG_INFINITY
+                } else if j < i {
+                    t.slack[j * n + i]
+                } else {
+                    slack(i, j)
+                };
                 t.slack[i * n + j] = e;
                 t.dist[i * n + j] = (positions[j] - positions[i]).norm();
                 if i != j && gap_below_half_turn(t.turning(i, j)) {
@@ -96,7 +107,11 @@ impl PairTable {
     #[inline]
     pub fn turning(&self, i: usize, j: usize) -> f64 {
         let t = self.angles[j] - self.angles[i];
-        if j > i { t } else { t + TAU }
+        if j > i {
+            t
+        } else {
+            t + TAU
+        }
     }
 
     /// Scatter on the tie grid of [`SCATTER_REL_TOL`]: equal keys are equal scatters.

@@ -58,7 +58,11 @@ impl std::fmt::Display for NoCageReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             NoCageReason::NoClosure => write!(f, "no finger set has closure"),
-            NoCageReason::BelowThreshold { best_margin, tau, fingers } => write!(
+            NoCageReason::BelowThreshold {
+                best_margin,
+                tau,
+                fingers,
+            } => write!(
                 f,
                 "the best margin {best_margin:.6} ({fingers} fingers) does not exceed τ = {tau:.6}"
             ),
@@ -129,7 +133,9 @@ pub fn et_planning(
                 attempt.accepted = chosen.is_some();
                 attempt.chosen = chosen;
             }
-            let improves = best_overall.as_ref().is_none_or(|(b, _)| max.margin > b.margin);
+            let improves = best_overall
+                .as_ref()
+                .is_none_or(|(b, _)| max.margin > b.margin);
             if improves {
                 best_overall = Some((max, threshold));
             }
@@ -140,13 +146,26 @@ pub fn et_planning(
         attempts.push(attempt);
         if let Some(chosen) = accepted {
             let index = attempts.len() - 1;
-            return Ok((attempts, Selection::Caged { chosen, attempt: index }));
+            return Ok((
+                attempts,
+                Selection::Caged {
+                    chosen,
+                    attempt: index,
+                },
+            ));
         }
     }
     let selection = match best_overall {
-        None => Selection::NoCage { best: None, reason: NoCageReason::NoClosure },
+        None => Selection::NoCage {
+            best: None,
+            reason: NoCageReason::NoClosure,
+        },
         Some((best, t)) => Selection::NoCage {
-            reason: NoCageReason::BelowThreshold { best_margin: best.margin, tau: t.tau, fingers: best.fingers.len() },
+            reason: NoCageReason::BelowThreshold {
+                best_margin: best.margin,
+                tau: t.tau,
+                fingers: best.fingers.len(),
+            },
             best: Some(best),
         },
     };

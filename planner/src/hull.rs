@@ -21,11 +21,18 @@ pub struct RoundedConvex {
 /// The convex hull of `points`, CCW, without collinear or repeated vertices, starting at the hull
 /// vertex nearest to `points[0]` in input order. Computed with parry's `convex_hull2_idx`.
 pub fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
-    let glam: Vec<parry2d::math::Vector> =
-        points.iter().map(|p| parry2d::math::Vector::new(p.x, p.y)).collect();
+    let glam: Vec<parry2d::math::Vector> = points
+        .iter()
+        .map(|p| parry2d::math::Vector::new(p.x, p.y))
+        .collect();
     let mut idx = parry2d::transformation::convex_hull_idx(&glam);
     // Keep the input's cyclic order: rotate so that the smallest input index comes first.
-    if let Some(k) = idx.iter().enumerate().min_by_key(|(_, &i)| i).map(|(k, _)| k) {
+    if let Some(k) = idx
+        .iter()
+        .enumerate()
+        .min_by_key(|(_, &i)| i)
+        .map(|(k, _)| k)
+    {
         idx.rotate_left(k);
     }
     let mut hull: Vec<Vec2> = idx.iter().map(|&i| points[i]).collect();
@@ -62,12 +69,18 @@ impl RoundedConvex {
 
     /// A disc.
     pub fn disc(center: Vec2, radius: f64) -> Self {
-        Self { core: vec![center], radius }
+        Self {
+            core: vec![center],
+            radius,
+        }
     }
 
     /// The body grown by a disc of radius `r`.
     pub fn grown(&self, r: f64) -> Self {
-        Self { core: self.core.clone(), radius: self.radius + r }
+        Self {
+            core: self.core.clone(),
+            radius: self.radius + r,
+        }
     }
 
     /// Whether the core is a single point (the body is a disc).
@@ -78,12 +91,19 @@ impl RoundedConvex {
     /// The difference body `self ⊕ −self`, centrally symmetric about the origin.
     pub fn difference_body(&self) -> Self {
         let neg: Vec<Vec2> = self.core.iter().map(|p| -p).collect();
-        Self { core: minkowski_sum(&self.core, &neg), radius: 2.0 * self.radius }
+        Self {
+            core: minkowski_sum(&self.core, &neg),
+            radius: 2.0 * self.radius,
+        }
     }
 
     /// Perimeter of the body's boundary.
     pub fn perimeter(&self) -> f64 {
-        let core = if self.core.len() > 1 { crate::kernel::closed_length(&self.core) } else { 0.0 };
+        let core = if self.core.len() > 1 {
+            crate::kernel::closed_length(&self.core)
+        } else {
+            0.0
+        };
         core + std::f64::consts::TAU * self.radius
     }
 
@@ -98,7 +118,11 @@ impl RoundedConvex {
         if n == 1 {
             let d = x - self.core[0];
             let len = d.norm();
-            let dir = if len > 0.0 { d / len } else { Vec2::new(1.0, 0.0) };
+            let dir = if len > 0.0 {
+                d / len
+            } else {
+                Vec2::new(1.0, 0.0)
+            };
             return self.core[0] + dir * self.radius;
         }
         let inside = (0..n).all(|i| orient2d(self.core[i], self.core[(i + 1) % n], x) >= 0.0);
@@ -117,7 +141,11 @@ impl RoundedConvex {
             .expect("core has edges");
         let d = x - c;
         let len = d.norm();
-        if len > 0.0 { c + d * (self.radius / len) } else { c }
+        if len > 0.0 {
+            c + d * (self.radius / len)
+        } else {
+            c
+        }
     }
 
     /// A polygon through the boundary for drawing and clipping: the core's vertices, with each
@@ -197,7 +225,10 @@ pub fn minkowski_sum(p: &[Vec2], q: &[Vec2]) -> Vec<Vec2> {
     let lowest = |poly: &[Vec2]| {
         (0..poly.len())
             .min_by(|&a, &b| {
-                poly[a].y.total_cmp(&poly[b].y).then(poly[a].x.total_cmp(&poly[b].x))
+                poly[a]
+                    .y
+                    .total_cmp(&poly[b].y)
+                    .then(poly[a].x.total_cmp(&poly[b].x))
             })
             .expect("non-empty")
     };
@@ -256,7 +287,14 @@ mod tests {
 
     #[test]
     fn hull_drops_interior_and_collinear_points_and_keeps_the_start() {
-        let pts = [v(0., 0.), v(0.5, 0.), v(1., 0.), v(0.5, 0.2), v(1., 1.), v(0., 1.)];
+        let pts = [
+            v(0., 0.),
+            v(0.5, 0.),
+            v(1., 0.),
+            v(0.5, 0.2),
+            v(1., 1.),
+            v(0., 1.),
+        ];
         let h = convex_hull(&pts);
         assert_eq!(h, vec![v(0., 0.), v(1., 0.), v(1., 1.), v(0., 1.)]);
     }
@@ -271,7 +309,10 @@ mod tests {
 
     #[test]
     fn rounded_polygon_depth_adds_the_radius() {
-        let sq = RoundedConvex { core: vec![v(0., 0.), v(1., 0.), v(1., 1.), v(0., 1.)], radius: 0.5 };
+        let sq = RoundedConvex {
+            core: vec![v(0., 0.), v(1., 0.), v(1., 1.), v(0., 1.)],
+            radius: 0.5,
+        };
         assert_eq!(sq.depth(v(0.5, 0.5)), 1.0);
         assert!((sq.depth(v(2., 2.)) - (0.5 - 2f64.sqrt())).abs() < 1e-15);
         let s = sq.sampled(1e-3);

@@ -76,7 +76,9 @@ pub fn signed_area(points: &[Vec2]) -> f64 {
 /// Length of a closed polyline.
 pub fn closed_length(points: &[Vec2]) -> f64 {
     let n = points.len();
-    (0..n).map(|i| (points[(i + 1) % n] - points[i]).norm()).sum()
+    (0..n)
+        .map(|i| (points[(i + 1) % n] - points[i]).norm())
+        .sum()
 }
 
 /// Whether the closed segments `a0a1` and `b0b1` intersect (touching counts).
@@ -126,10 +128,30 @@ mod tests {
     #[test]
     fn segment_intersection_cases() {
         let v = Vec2::new;
-        assert!(segments_intersect(v(0., 0.), v(1., 1.), v(0., 1.), v(1., 0.)));
-        assert!(!segments_intersect(v(0., 0.), v(1., 0.), v(0., 1.), v(1., 1.)));
-        assert!(segments_intersect(v(0., 0.), v(2., 0.), v(1., 0.), v(3., 0.)));
-        assert!(segments_intersect(v(0., 0.), v(1., 0.), v(1., 0.), v(1., 1.)));
+        assert!(segments_intersect(
+            v(0., 0.),
+            v(1., 1.),
+            v(0., 1.),
+            v(1., 0.)
+        ));
+        assert!(!segments_intersect(
+            v(0., 0.),
+            v(1., 0.),
+            v(0., 1.),
+            v(1., 1.)
+        ));
+        assert!(segments_intersect(
+            v(0., 0.),
+            v(2., 0.),
+            v(1., 0.),
+            v(3., 0.)
+        ));
+        assert!(segments_intersect(
+            v(0., 0.),
+            v(1., 0.),
+            v(1., 0.),
+            v(1., 1.)
+        ));
     }
 
     #[test]

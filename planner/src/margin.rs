@@ -102,18 +102,33 @@ pub fn table_scatter(table: &PairTable, fingers: &[usize], kind: ScatterKind) ->
 /// Margins from neighbour pair slacks (`pair[k]` joins finger `k` and `k + 1`).
 fn assemble(pair_slacks: Vec<f64>, closure: bool, scatter: f64) -> SetEvaluation {
     let n = pair_slacks.len();
-    let finger_margins = (0..n).map(|k| pair_slacks[(k + n - 1) % n].min(pair_slacks[k])).collect();
+    let finger_margins = (0..n)
+        .map(|k| pair_slacks[(k + n - 1) % n].min(pair_slacks[k]))
+        .collect();
     let limiting_pair = (0..n)
         .min_by(|&a, &b| pair_slacks[a].total_cmp(&pair_slacks[b]))
         .unwrap_or(0);
     let margin = closure.then(|| pair_slacks[limiting_pair]);
-    SetEvaluation { finger_margins, pair_slacks, closure, margin, limiting_pair, scatter }
+    SetEvaluation {
+        finger_margins,
+        pair_slacks,
+        closure,
+        margin,
+        limiting_pair,
+        scatter,
+    }
 }
 
 /// Evaluates a set of pivot indices in CCW order (strictly increasing) from the table.
-pub fn evaluate_pivot_set(table: &PairTable, fingers: &[usize], kind: ScatterKind) -> SetEvaluation {
+pub fn evaluate_pivot_set(
+    table: &PairTable,
+    fingers: &[usize],
+    kind: ScatterKind,
+) -> SetEvaluation {
     let n = fingers.len();
-    let pairs: Vec<f64> = (0..n).map(|k| table.slack(fingers[k], fingers[(k + 1) % n])).collect();
+    let pairs: Vec<f64> = (0..n)
+        .map(|k| table.slack(fingers[k], fingers[(k + 1) % n]))
+        .collect();
     let closure = n >= 3
         && (0..n).all(|k| gap_below_half_turn(table.turning(fingers[k], fingers[(k + 1) % n])));
     assemble(pairs, closure, table_scatter(table, fingers, kind))
@@ -121,9 +136,16 @@ pub fn evaluate_pivot_set(table: &PairTable, fingers: &[usize], kind: ScatterKin
 
 /// Evaluates free finger positions (in CCW order) with their normals against the difference
 /// body `d`: the teaching mode's dragged fingers.
-pub fn evaluate_positions(d: &RoundedConvex, positions: &[Vec2], normals: &[Vec2], kind: ScatterKind) -> SetEvaluation {
+pub fn evaluate_positions(
+    d: &RoundedConvex,
+    positions: &[Vec2],
+    normals: &[Vec2],
+    kind: ScatterKind,
+) -> SetEvaluation {
     let n = positions.len();
-    let pairs = (0..n).map(|k| d.depth(positions[(k + 1) % n] - positions[k])).collect();
+    let pairs = (0..n)
+        .map(|k| d.depth(positions[(k + 1) % n] - positions[k]))
+        .collect();
     assemble(pairs, closure(normals), scatter(positions, kind))
 }
 
@@ -144,6 +166,13 @@ pub fn breaking_segment(d: &RoundedConvex, prev: Vec2, p: Vec2, next: Vec2) -> (
 pub fn breaking_segments(d: &RoundedConvex, positions: &[Vec2]) -> Vec<(Vec2, Vec2)> {
     let n = positions.len();
     (0..n)
-        .map(|k| breaking_segment(d, positions[(k + n - 1) % n], positions[k], positions[(k + 1) % n]))
+        .map(|k| {
+            breaking_segment(
+                d,
+                positions[(k + n - 1) % n],
+                positions[k],
+                positions[(k + 1) % n],
+            )
+        })
         .collect()
 }

@@ -59,7 +59,11 @@ impl Pivots {
 #[derive(Clone, Debug)]
 enum Piece {
     /// Arc around core vertex `center`, normals from `from` turning CCW by `sweep`.
-    Arc { center: Vec2, from: Vec2, sweep: f64 },
+    Arc {
+        center: Vec2,
+        from: Vec2,
+        sweep: f64,
+    },
     /// Straight edge `a → b` (already offset by the radius) with outward normal `normal`.
     Edge { a: Vec2, b: Vec2, normal: Vec2 },
 }
@@ -80,8 +84,21 @@ impl BoundaryWalk {
         let mut pieces = Vec::new();
         let (mut s, mut turn) = (0.0, 0.0);
         if n == 1 {
-            pieces.push((Piece::Arc { center: core[0], from: Vec2::new(1.0, 0.0), sweep: TAU }, 0.0, TAU * r, 0.0));
-            return Self { pieces, radius: r, perimeter: TAU * r };
+            pieces.push((
+                Piece::Arc {
+                    center: core[0],
+                    from: Vec2::new(1.0, 0.0),
+                    sweep: TAU,
+                },
+                0.0,
+                TAU * r,
+                0.0,
+            ));
+            return Self {
+                pieces,
+                radius: r,
+                perimeter: TAU * r,
+            };
         }
         for i in 0..n {
             let a = core[i];
@@ -89,14 +106,36 @@ impl BoundaryWalk {
             let prev = edge_normal(core[(i + n - 1) % n], a);
             let normal = edge_normal(a, b);
             let sweep = ccw_angle(prev, normal);
-            pieces.push((Piece::Arc { center: a, from: prev, sweep }, s, sweep * r, turn));
+            pieces.push((
+                Piece::Arc {
+                    center: a,
+                    from: prev,
+                    sweep,
+                },
+                s,
+                sweep * r,
+                turn,
+            ));
             s += sweep * r;
             turn += sweep;
             let len = (b - a).norm();
-            pieces.push((Piece::Edge { a: a + normal * r, b: b + normal * r, normal }, s, len, turn));
+            pieces.push((
+                Piece::Edge {
+                    a: a + normal * r,
+                    b: b + normal * r,
+                    normal,
+                },
+                s,
+                len,
+                turn,
+            ));
             s += len;
         }
-        Self { pieces, radius: r, perimeter: s }
+        Self {
+            pieces,
+            radius: r,
+            perimeter: s,
+        }
     }
 
     /// Total boundary length.
@@ -112,7 +151,12 @@ impl BoundaryWalk {
         let s = s.rem_euclid(self.perimeter);
         // A sharp vertex (zero-length arc) within tolerance wins.
         for (piece, start, len, turn) in &self.pieces {
-            if let Piece::Arc { center, from, sweep } = piece {
+            if let Piece::Arc {
+                center,
+                from,
+                sweep,
+            } = piece
+            {
                 if *len == 0.0 {
                     let d = (s - start).abs().min(self.perimeter - (s - start).abs());
                     if d <= tol {
@@ -129,7 +173,11 @@ impl BoundaryWalk {
         let (piece, start, len, turn) = &self.pieces[k];
         let t = ((s - start) / len).clamp(0.0, 1.0);
         match piece {
-            Piece::Arc { center, from, sweep } => {
+            Piece::Arc {
+                center,
+                from,
+                sweep,
+            } => {
                 let n = rotate(*from, sweep * t);
                 (center + n * self.radius, n, turn + sweep * t)
             }
@@ -146,13 +194,24 @@ impl BoundaryWalk {
                     let c = closest_on_segment(q, *a, *b);
                     ((q - c).norm(), start + (c - a).norm())
                 }
-                Piece::Arc { center, from, sweep } => {
+                Piece::Arc {
+                    center,
+                    from,
+                    sweep,
+                } => {
                     let dir = q - center;
-                    let ang = if dir.norm() > 0.0 { ccw_angle(*from, dir) } else { 0.0 };
+                    let ang = if dir.norm() > 0.0 {
+                        ccw_angle(*from, dir)
+                    } else {
+                        0.0
+                    };
                     if *len == 0.0 {
                         ((q - center).norm(), *start)
                     } else if ang <= *sweep {
-                        (((q - center).norm() - self.radius).abs(), start + ang * self.radius)
+                        (
+                            ((q - center).norm() - self.radius).abs(),
+                            start + ang * self.radius,
+                        )
                     } else {
                         continue;
                     }
@@ -168,7 +227,12 @@ impl BoundaryWalk {
 
 /// `n` pivots along `body`, pivot 0 at the boundary point nearest to `first_vertex`, finger
 /// centres offset by `finger_radius` along the normals.
-pub fn resample_pivots(body: &RoundedConvex, first_vertex: Vec2, n: usize, finger_radius: f64) -> Pivots {
+pub fn resample_pivots(
+    body: &RoundedConvex,
+    first_vertex: Vec2,
+    n: usize,
+    finger_radius: f64,
+) -> Pivots {
     let walk = BoundaryWalk::new(body);
     let perimeter = walk.perimeter();
     let step = perimeter / n as f64;
@@ -184,10 +248,20 @@ pub fn resample_pivots(body: &RoundedConvex, first_vertex: Vec2, n: usize, finge
             let (contact, normal, turn) = walk.at(s);
             let wrapped = s >= perimeter - tol;
             let angle = angle0 + turn - turn0 + if wrapped { TAU } else { 0.0 };
-            Pivot { contact, position: contact + normal * finger_radius, normal, angle, arc }
+            Pivot {
+                contact,
+                position: contact + normal * finger_radius,
+                normal,
+                angle,
+                arc,
+            }
         })
         .collect();
-    Pivots { list, step, finger_radius }
+    Pivots {
+        list,
+        step,
+        finger_radius,
+    }
 }
 
 #[cfg(test)]

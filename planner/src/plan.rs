@@ -11,7 +11,9 @@ use crate::etplanning::{et_planning, Attempt, EtParams, NoCageReason, Selection}
 use crate::hull::{convex_hull, RoundedConvex};
 use crate::input::{Outline, Shape};
 use crate::kernel::Vec2;
-use crate::margin::{breaking_segments, evaluate_pivot_set, evaluate_positions, ScatterKind, SetEvaluation};
+use crate::margin::{
+    breaking_segments, evaluate_pivot_set, evaluate_positions, ScatterKind, SetEvaluation,
+};
 use crate::pivots::{resample_pivots, Pivots};
 use crate::record::Recorder;
 use crate::search::exact::Exact;
@@ -85,22 +87,37 @@ impl PlanParams {
     pub fn validate(&self, shape: &Shape) -> Result<(), PlanError> {
         let bad = |m: String| Err(PlanError::Params(m));
         if self.pivots < 3 || self.pivots > 20_000 {
-            return bad(format!("--pivots {} must be between 3 and 20000", self.pivots));
+            return bad(format!(
+                "--pivots {} must be between 3 and 20000",
+                self.pivots
+            ));
         }
-        if self.min_fingers < 3 || self.max_fingers > MAX_FINGERS || self.min_fingers > self.max_fingers {
+        if self.min_fingers < 3
+            || self.max_fingers > MAX_FINGERS
+            || self.min_fingers > self.max_fingers
+        {
             return bad(format!(
                 "finger counts {}..{} must satisfy 3 ≤ min ≤ max ≤ {MAX_FINGERS}",
                 self.min_fingers, self.max_fingers
             ));
         }
         if self.max_fingers > self.pivots {
-            return bad(format!("{} fingers need at least as many pivots", self.max_fingers));
+            return bad(format!(
+                "{} fingers need at least as many pivots",
+                self.max_fingers
+            ));
         }
         if !(self.finger_radius.is_finite() && self.finger_radius >= 0.0) {
-            return bad(format!("--finger-radius {} must be ≥ 0", self.finger_radius));
+            return bad(format!(
+                "--finger-radius {} must be ≥ 0",
+                self.finger_radius
+            ));
         }
         if self.boundary.k1 == 0 || self.boundary.k1 >= self.boundary.k2 {
-            return bad(format!("K-curvature offsets need 0 < k1 < k2 (got {} and {})", self.boundary.k1, self.boundary.k2));
+            return bad(format!(
+                "K-curvature offsets need 0 < k1 < k2 (got {} and {})",
+                self.boundary.k1, self.boundary.k2
+            ));
         }
         self.ga.validate().map_err(PlanError::Params)?;
         self.tau.validate(&shape.units)?;
@@ -227,7 +244,13 @@ impl PlanReport {
         self.plan().map(|p| {
             let pos: Vec<Vec2> = p.fingers.iter().map(|f| f.position).collect();
             let nor: Vec<Vec2> = p.fingers.iter().map(|f| f.normal).collect();
-            PlanGeometry::new(&self.difference_body, &pos, &nor, self.pivots.finger_radius, self.params.scatter)
+            PlanGeometry::new(
+                &self.difference_body,
+                &pos,
+                &nor,
+                self.pivots.finger_radius,
+                self.params.scatter,
+            )
         })
     }
 }
@@ -251,7 +274,13 @@ pub struct PlanGeometry {
 
 impl PlanGeometry {
     /// Geometry of fingers at `positions` (CCW) with `normals`, against difference body `d`.
-    pub fn new(d: &RoundedConvex, positions: &[Vec2], normals: &[Vec2], finger_radius: f64, kind: ScatterKind) -> Self {
+    pub fn new(
+        d: &RoundedConvex,
+        positions: &[Vec2],
+        normals: &[Vec2],
+        finger_radius: f64,
+        kind: ScatterKind,
+    ) -> Self {
         let n = positions.len();
         let err = 1e-3 * d.perimeter().max(f64::MIN_POSITIVE);
         let cc = (0..n)
@@ -292,7 +321,12 @@ pub fn convexify(shape: &Shape, cloud: &BoundaryCloud, params: &ConvexifyParams)
             let core = convex_hull(&simplified);
             let hull_area = crate::kernel::signed_area(&core);
             let solidity = (shape.area() / hull_area).min(1.0);
-            Convexified { simplified, hull: RoundedConvex::polygon(core), solidity, convex: solidity >= params.min_solidity }
+            Convexified {
+                simplified,
+                hull: RoundedConvex::polygon(core),
+                solidity,
+                convex: solidity >= params.min_solidity,
+            }
         }
     }
 }
@@ -319,12 +353,19 @@ pub fn make_solver(kind: SolverKind, pivots: usize, params: &PlanParams) -> Box<
     match kind.resolve(pivots) {
         SolverKind::Exhaustive => Box::new(Exhaustive),
         SolverKind::Exact | SolverKind::Auto => Box::new(Exact),
-        SolverKind::Ga => Box::new(Ga::new(GaParams { seed: params.seed, ..params.ga.clone() })),
+        SolverKind::Ga => Box::new(Ga::new(GaParams {
+            seed: params.seed,
+            ..params.ga.clone()
+        })),
     }
 }
 
 /// Plans `shape` with `params`, reporting every stage to `rec`.
-pub fn plan_with_recorder(shape: &Shape, params: &PlanParams, rec: &mut dyn Recorder) -> Result<PlanReport, PlanError> {
+pub fn plan_with_recorder(
+    shape: &Shape,
+    params: &PlanParams,
+    rec: &mut dyn Recorder,
+) -> Result<PlanReport, PlanError> {
     params.validate(shape)?;
     let t0 = Instant::now();
     let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
@@ -342,7 +383,12 @@ pub fn plan_with_recorder(shape: &Shape, params: &PlanParams, rec: &mut dyn Reco
 
     let t = Instant::now();
     let hull = &convexified.hull;
-    let pivots = resample_pivots(hull, first_vertex(shape), params.pivots, params.finger_radius);
+    let pivots = resample_pivots(
+        hull,
+        first_vertex(shape),
+        params.pivots,
+        params.finger_radius,
+    );
     timing.pivots = ms(t);
     rec.pivots(&pivots);
 
@@ -361,7 +407,11 @@ pub fn plan_with_recorder(shape: &Shape, params: &PlanParams, rec: &mut dyn Reco
         tau: params.tau.clone(),
         scatter: params.scatter,
     };
-    let ctx = TauContext { boundary_length: cloud.length(), hull_perimeter: hull.perimeter(), units: shape.units.clone() };
+    let ctx = TauContext {
+        boundary_length: cloud.length(),
+        hull_perimeter: hull.perimeter(),
+        units: shape.units.clone(),
+    };
     let (attempts, selection) = et_planning(&table, &et, &ctx, solver.as_mut(), rec)?;
     timing.search = ms(t);
 
@@ -374,7 +424,13 @@ pub fn plan_with_recorder(shape: &Shape, params: &PlanParams, rec: &mut dyn Reco
                 .zip(&evaluation.finger_margins)
                 .map(|(&i, &margin)| {
                     let p = &pivots.list[i];
-                    PlannedFinger { pivot: i, position: p.position, contact: p.contact, normal: p.normal, margin }
+                    PlannedFinger {
+                        pivot: i,
+                        position: p.position,
+                        contact: p.contact,
+                        normal: p.normal,
+                        margin,
+                    }
                 })
                 .collect();
             let a = &attempts[attempt];
@@ -388,7 +444,10 @@ pub fn plan_with_recorder(shape: &Shape, params: &PlanParams, rec: &mut dyn Reco
                 evaluation,
             })
         }
-        Selection::NoCage { best, reason } => PlanOutcome::NoCage { best: best.map(|b| (b.fingers, b.margin)), reason },
+        Selection::NoCage { best, reason } => PlanOutcome::NoCage {
+            best: best.map(|b| (b.fingers, b.margin)),
+            reason,
+        },
     };
     timing.total = ms(t0);
     let report = PlanReport {

@@ -14,7 +14,11 @@ fn xy(v: Vec2) -> Value {
 /// The `caging.plan/1` object of a report.
 pub fn plan_json(r: &PlanReport) -> Value {
     let hull = &r.convexified.hull;
-    let hull_polygon: Vec<Value> = hull.sampled(1e-4 * hull.perimeter()).into_iter().map(xy).collect();
+    let hull_polygon: Vec<Value> = hull
+        .sampled(1e-4 * hull.perimeter())
+        .into_iter()
+        .map(xy)
+        .collect();
     let pivots: Vec<Value> = r
         .pivots
         .list
@@ -110,7 +114,11 @@ pub fn summary_markdown(r: &PlanReport) -> String {
         r.shape.name,
         r.pivots.len(),
         r.solver.name(),
-        if r.convexified.convex { "convex" } else { "concave" },
+        if r.convexified.convex {
+            "convex"
+        } else {
+            "concave"
+        },
         r.convexified.solidity
     );
     s.push_str("| fingers | gmax | τ | accepted |\n|---|---|---|---|\n");
@@ -118,7 +126,8 @@ pub fn summary_markdown(r: &PlanReport) -> String {
         s.push_str(&format!(
             "| {} | {} | {} | {} |\n",
             a.fingers,
-            a.global_max.map_or("no closure".into(), |g| format!("{g:.6}")),
+            a.global_max
+                .map_or("no closure".into(), |g| format!("{g:.6}")),
             a.threshold.map_or("–".into(), |t| format!("{:.6}", t.tau)),
             if a.accepted { "yes" } else { "no" }
         ));
@@ -149,7 +158,11 @@ pub fn plan_table(r: &PlanReport) -> String {
         "shape      {} ({} boundary points, {}, solidity {:.3}, units {u})\n",
         r.shape.name,
         r.cloud.len(),
-        if r.convexified.convex { "convex" } else { "concave: planned on its hull" },
+        if r.convexified.convex {
+            "convex"
+        } else {
+            "concave: planned on its hull"
+        },
         r.convexified.solidity
     );
     s.push_str(&format!(
@@ -159,12 +172,16 @@ pub fn plan_table(r: &PlanReport) -> String {
         r.solver.name(),
         r.params.finger_radius
     ));
-    s.push_str(&format!("{:>8} {:>14} {:>14} {:>9} {:>10}\n", "fingers", "gmax", "tau", "accepted", "ms"));
+    s.push_str(&format!(
+        "{:>8} {:>14} {:>14} {:>9} {:>10}\n",
+        "fingers", "gmax", "tau", "accepted", "ms"
+    ));
     for a in &r.attempts {
         s.push_str(&format!(
             "{:>8} {:>14} {:>14} {:>9} {:>10.3}\n",
             a.fingers,
-            a.global_max.map_or("no closure".into(), |g| format!("{g:.6}")),
+            a.global_max
+                .map_or("no closure".into(), |g| format!("{g:.6}")),
             a.threshold.map_or("-".into(), |t| format!("{:.6}", t.tau)),
             if a.accepted { "yes" } else { "no" },
             a.millis
@@ -172,7 +189,10 @@ pub fn plan_table(r: &PlanReport) -> String {
     }
     match &r.outcome {
         PlanOutcome::Caged(p) => {
-            s.push_str(&format!("\n{:>6} {:>6} {:>12} {:>12} {:>12} {:>12}\n", "finger", "pivot", "x", "y", "normal°", "margin"));
+            s.push_str(&format!(
+                "\n{:>6} {:>6} {:>12} {:>12} {:>12} {:>12}\n",
+                "finger", "pivot", "x", "y", "normal°", "margin"
+            ));
             for (k, f) in p.fingers.iter().enumerate() {
                 s.push_str(&format!(
                     "{:>6} {:>6} {:>12.6} {:>12.6} {:>12.2} {:>12.6}\n",

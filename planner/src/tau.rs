@@ -50,7 +50,10 @@ pub enum TauRule {
 
 impl Default for TauRule {
     fn default() -> Self {
-        TauRule::Relative { alpha: 0.5, min_fraction: 0.025 }
+        TauRule::Relative {
+            alpha: 0.5,
+            min_fraction: 0.025,
+        }
     }
 }
 
@@ -92,8 +95,12 @@ impl TauRule {
     pub fn px_per_unit(&self, units: &str) -> Result<Option<f64>, TauError> {
         match self {
             TauRule::Relative { .. } => Ok(None),
-            TauRule::Paper { px_per_unit: Some(p) } if p.is_finite() && *p > 0.0 => Ok(Some(*p)),
-            TauRule::Paper { px_per_unit: Some(p) } => Err(TauError::Bad(format!("px per unit {p}"))),
+            TauRule::Paper {
+                px_per_unit: Some(p),
+            } if p.is_finite() && *p > 0.0 => Ok(Some(*p)),
+            TauRule::Paper {
+                px_per_unit: Some(p),
+            } => Err(TauError::Bad(format!("px per unit {p}"))),
             TauRule::Paper { px_per_unit: None } => default_px_per_unit(units)
                 .map(Some)
                 .ok_or_else(|| TauError::NeedsResolution(units.to_string())),
@@ -102,12 +109,18 @@ impl TauRule {
 
     /// Checks the parameters against the shape before planning.
     pub fn validate(&self, units: &str) -> Result<(), TauError> {
-        if let TauRule::Relative { alpha, min_fraction } = self {
+        if let TauRule::Relative {
+            alpha,
+            min_fraction,
+        } = self
+        {
             if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) {
                 return Err(TauError::Bad(format!("alpha {alpha} must be in [0, 1)")));
             }
             if !(min_fraction.is_finite() && *min_fraction >= 0.0) {
-                return Err(TauError::Bad(format!("min_fraction {min_fraction} must be ≥ 0")));
+                return Err(TauError::Bad(format!(
+                    "min_fraction {min_fraction} must be ≥ 0"
+                )));
             }
         }
         self.px_per_unit(units).map(|_| ())
@@ -116,16 +129,29 @@ impl TauRule {
     /// The threshold for an attempt whose best margin is `gmax`.
     pub fn threshold(&self, gmax: f64, ctx: &TauContext) -> Result<Threshold, TauError> {
         match self {
-            TauRule::Relative { alpha, min_fraction } => {
+            TauRule::Relative {
+                alpha,
+                min_fraction,
+            } => {
                 let tau_abs = min_fraction * ctx.hull_perimeter;
-                Ok(Threshold { tau: (alpha * gmax).max(tau_abs), tau_abs, tau_px2: None })
+                Ok(Threshold {
+                    tau: (alpha * gmax).max(tau_abs),
+                    tau_abs,
+                    tau_px2: None,
+                })
             }
             TauRule::Paper { .. } => {
-                let ppu = self.px_per_unit(&ctx.units)?.expect("paper rule has a resolution");
+                let ppu = self
+                    .px_per_unit(&ctx.units)?
+                    .expect("paper rule has a resolution");
                 let abs_px2 = paper_tau_abs_px2(ctx.boundary_length * ppu);
                 let g_px = gmax.max(0.0) * ppu;
                 let tau_px2 = (0.25 * g_px * g_px).max(abs_px2);
-                Ok(Threshold { tau: tau_px2.sqrt() / ppu, tau_abs: abs_px2.sqrt() / ppu, tau_px2: Some(tau_px2) })
+                Ok(Threshold {
+                    tau: tau_px2.sqrt() / ppu,
+                    tau_abs: abs_px2.sqrt() / ppu,
+                    tau_px2: Some(tau_px2),
+                })
             }
         }
     }
@@ -141,12 +167,20 @@ mod tests {
         assert!((paper_tau_abs_px2(347.0) - 144.5833).abs() < 1e-3);
         // Item 1: 1107 points → 461.25 px² > 441, so the 3-finger result is rejected.
         assert!((paper_tau_abs_px2(1107.0) - 461.25).abs() < 1e-9);
-        let ctx = TauContext { boundary_length: 1107.0, hull_perimeter: 1107.0, units: "px".into() };
-        let t = TauRule::Paper { px_per_unit: None }.threshold(21.0, &ctx).unwrap();
+        let ctx = TauContext {
+            boundary_length: 1107.0,
+            hull_perimeter: 1107.0,
+            units: "px".into(),
+        };
+        let t = TauRule::Paper { px_per_unit: None }
+            .threshold(21.0, &ctx)
+            .unwrap();
         assert_eq!(t.tau_px2, Some(461.25));
         assert!(21.0 < t.tau, "441 px² does not exceed τ");
         // A 4-finger result of 2025 px² (45 px): τ = max(0.25 · 2025, 461.25) = 506.25 px².
-        let t4 = TauRule::Paper { px_per_unit: None }.threshold(45.0, &ctx).unwrap();
+        let t4 = TauRule::Paper { px_per_unit: None }
+            .threshold(45.0, &ctx)
+            .unwrap();
         assert_eq!(t4.tau_px2, Some(506.25));
     }
 

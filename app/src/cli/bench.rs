@@ -9,12 +9,12 @@
 
 use super::common::PlanFlags;
 use super::{CliError, CliResult, EXIT_FAILURE, EXIT_OK};
+use caging_planner::boundary::BoundaryCloud;
 use caging_planner::cspace::PairTable;
 use caging_planner::etplanning::{et_planning, EtParams, Selection};
 use caging_planner::input::{load_shape, Shape};
 use caging_planner::pivots::resample_pivots;
 use caging_planner::plan::{convexify, first_vertex, PlanParams};
-use caging_planner::boundary::BoundaryCloud;
 use caging_planner::search::exact::Exact;
 use caging_planner::search::exhaustive::Exhaustive;
 use caging_planner::search::ga::{Ga, GaParams};
@@ -77,10 +77,15 @@ struct Row {
 fn shape_files(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     for d in dirs {
-        let entries = std::fs::read_dir(d).map_err(|e| CliError::input(format!("{}: cannot read the folder: {e}", d.display())))?;
+        let entries = std::fs::read_dir(d).map_err(|e| {
+            CliError::input(format!("{}: cannot read the folder: {e}", d.display()))
+        })?;
         for e in entries.flatten() {
             let p = e.path();
-            let ext = p.extension().and_then(|x| x.to_str()).map(str::to_ascii_lowercase);
+            let ext = p
+                .extension()
+                .and_then(|x| x.to_str())
+                .map(str::to_ascii_lowercase);
             if matches!(ext.as_deref(), Some("json" | "png")) {
                 files.push(p);
             }
@@ -90,7 +95,12 @@ fn shape_files(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
     Ok(files)
 }
 
-fn run_solver(table: &PairTable, et: &EtParams, ctx: &TauContext, solver: &mut dyn SetSearch) -> Result<SolverRun, CliError> {
+fn run_solver(
+    table: &PairTable,
+    et: &EtParams,
+    ctx: &TauContext,
+    solver: &mut dyn SetSearch,
+) -> Result<SolverRun, CliError> {
     let t = Instant::now();
     let (attempts, sel) = et_planning(table, et, ctx, solver, &mut ()).map_err(CliError::input)?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -103,30 +113,64 @@ fn run_solver(table: &PairTable, et: &EtParams, ctx: &TauContext, solver: &mut d
             scatter: Some(chosen.scatter),
             gmax,
         },
-        Selection::NoCage { .. } => SolverRun { ms, fingers: None, margin: None, scatter: None, gmax },
+        Selection::NoCage { .. } => SolverRun {
+            ms,
+            fingers: None,
+            margin: None,
+            scatter: None,
+            gmax,
+        },
     })
 }
 
-fn bench_shape(shape: &Shape, params: &PlanParams, fingers: &[usize], exhaustive: bool) -> Result<Row, CliError> {
+fn bench_shape(
+    shape: &Shape,
+    params: &PlanParams,
+    fingers: &[usize],
+    exhaustive: bool,
+) -> Result<Row, CliError> {
     params.validate(shape).map_err(CliError::input)?;
     let cloud = BoundaryCloud::of_shape(shape, &params.boundary);
     let conv = convexify(shape, &cloud, &params.convexify);
     let hull = &conv.hull;
-    let pivots = resample_pivots(hull, first_vertex(shape), params.pivots, params.finger_radius);
+    let pivots = resample_pivots(
+        hull,
+        first_vertex(shape),
+        params.pivots,
+        params.finger_radius,
+    );
     let d = hull.difference_body().grown(2.0 * params.finger_radius);
     let table = PairTable::new(&d, &pivots, hull.perimeter());
-    let et = EtParams { min_fingers: params.min_fingers, max_fingers: params.max_fingers, tau: params.tau.clone(), scatter: params.scatter };
-    let ctx = TauContext { boundary_length: cloud.length(), hull_perimeter: hull.perimeter(), units: shape.units.clone() };
-    let ga_params = GaParams { seed: params.seed, ..params.ga.clone() };
-    let exh = if exhaustive { Some(run_solver(&table, &et, &ctx, &mut Exhaustive)?) } else { None };
+    let et = EtParams {
+        min_fingers: params.min_fingers,
+        max_fingers: params.max_fingers,
+        tau: params.tau.clone(),
+        scatter: params.scatter,
+    };
+    let ctx = TauContext {
+        boundary_length: cloud.length(),
+        hull_perimeter: hull.perimeter(),
+        units: shape.units.clone(),
+    };
+    let ga_params = GaParams {
+        seed: params.seed,
+        ..params.ga.clone()
+    };
+    let exh = if exhaustive {
+        Some(run_solver(&table, &et, &ctx, &mut Exhaustive)?)
+    } else {
+        None
+    };
     let exact = run_solver(&table, &et, &ctx, &mut Exact)?;
     let ga = run_solver(&table, &et, &ctx, &mut Ga::new(ga_params.clone()))?;
     let agree = exh.as_ref().map(|x| {
         x.margin.map(f64::to_bits) == exact.margin.map(f64::to_bits)
             && x.scatter.map(f64::to_bits) == exact.scatter.map(f64::to_bits)
             && fingers.iter().all(|&n| {
-                let a = caging_planner::search::exhaustive::max_margin(&table, n).map(|m| m.margin.to_bits());
-                let b = caging_planner::search::exact::max_margin(&table, n).map(|m| m.margin.to_bits());
+                let a = caging_planner::search::exhaustive::max_margin(&table, n)
+                    .map(|m| m.margin.to_bits());
+                let b = caging_planner::search::exact::max_margin(&table, n)
+                    .map(|m| m.margin.to_bits());
                 a == b
             })
     });
@@ -143,10 +187,23 @@ fn bench_shape(shape: &Shape, params: &PlanParams, fingers: &[usize], exhaustive
                 (Some(_), None) => Some(0.0),
                 _ => None,
             };
-            GaQuality { fingers: n, ratio, found_at, generations }
+            GaQuality {
+                fingers: n,
+                ratio,
+                found_at,
+                generations,
+            }
         })
         .collect();
-    Ok(Row { name: shape.name.clone(), pivots: table.len(), exhaustive: exh, exact, ga, agree, quality })
+    Ok(Row {
+        name: shape.name.clone(),
+        pivots: table.len(),
+        exhaustive: exh,
+        exact,
+        ga,
+        agree,
+        quality,
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -155,7 +212,11 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn fmt_opt(x: Option<f64>) -> String {
@@ -164,10 +225,20 @@ fn fmt_opt(x: Option<f64>) -> String {
 
 /// Runs `caging bench`.
 pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
-    let dirs = if args.dirs.is_empty() { vec![PathBuf::from("assets/shapes")] } else { args.dirs.clone() };
+    let dirs = if args.dirs.is_empty() {
+        vec![PathBuf::from("assets/shapes")]
+    } else {
+        args.dirs.clone()
+    };
     let files = shape_files(&dirs)?;
     if files.is_empty() {
-        return Err(CliError::input(format!("no .json or .png shape in {}", dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", "))));
+        return Err(CliError::input(format!(
+            "no .json or .png shape in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
     }
     let params = args.flags.to_params()?;
     let mut rows = Vec::new();
@@ -175,19 +246,38 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
     let start = Instant::now();
     for (k, f) in files.iter().enumerate() {
         if files.len() > 20 && (k % 25 == 0 || k + 1 == files.len()) {
-            let _ = writeln!(err, "[{}/{}] {} ({:.1} s)", k + 1, files.len(), f.display(), start.elapsed().as_secs_f64());
+            let _ = writeln!(
+                err,
+                "[{}/{}] {} ({:.1} s)",
+                k + 1,
+                files.len(),
+                f.display(),
+                start.elapsed().as_secs_f64()
+            );
         }
-        match load_shape(f).map_err(CliError::input).and_then(|s| bench_shape(&s, &params, &args.fingers, !args.no_exhaustive)) {
+        match load_shape(f)
+            .map_err(CliError::input)
+            .and_then(|s| bench_shape(&s, &params, &args.fingers, !args.no_exhaustive))
+        {
             Ok(r) => rows.push((f.clone(), r)),
             Err(e) => errors.push((f.clone(), e.message)),
         }
     }
     let top = args.fingers.iter().copied().max().unwrap_or(4);
-    let ratios: Vec<f64> = rows.iter().filter_map(|(_, r)| r.quality.iter().find(|q| q.fingers == top).and_then(|q| q.ratio)).collect();
+    let ratios: Vec<f64> = rows
+        .iter()
+        .filter_map(|(_, r)| {
+            r.quality
+                .iter()
+                .find(|q| q.fingers == top)
+                .and_then(|q| q.ratio)
+        })
+        .collect();
     let reached = ratios.iter().filter(|&&r| r >= 0.99).count();
     let agree_n = rows.iter().filter(|(_, r)| r.agree == Some(true)).count();
     let compared = rows.iter().filter(|(_, r)| r.agree.is_some()).count();
-    let med = |f: &dyn Fn(&Row) -> Option<f64>| median(rows.iter().filter_map(|(_, r)| f(r)).collect());
+    let med =
+        |f: &dyn Fn(&Row) -> Option<f64>| median(rows.iter().filter_map(|(_, r)| f(r)).collect());
     let summary = json!({
         "shapes": rows.len(),
         "errors": errors.len(),
@@ -217,20 +307,55 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
                 })
             })
             .collect();
-        let errs: Vec<_> = errors.iter().map(|(f, m)| json!({"file": f.display().to_string(), "error": m})).collect();
+        let errs: Vec<_> = errors
+            .iter()
+            .map(|(f, m)| json!({"file": f.display().to_string(), "error": m}))
+            .collect();
         let doc = json!({"schema": "caging.bench/1", "rows": rows_json, "errors": errs, "summary": summary});
-        writeln!(out, "{}", serde_json::to_string_pretty(&doc).map_err(CliError::failure)?)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
+        )?;
     } else {
-        writeln!(out, "{:<22} {:>5} | {:>9} {:>10} | {:>9} {:>10} | {:>9} {:>10} | {:>5} | {}", "shape", "N", "exh ms", "exh b", "exact ms", "exact b", "ga ms", "ga b", "same", "ga gmax/exact (n: ratio @gen)")?;
+        writeln!(
+            out,
+            "{:<22} {:>5} | {:>9} {:>10} | {:>9} {:>10} | {:>9} {:>10} | {:>5} | {}",
+            "shape",
+            "N",
+            "exh ms",
+            "exh b",
+            "exact ms",
+            "exact b",
+            "ga ms",
+            "ga b",
+            "same",
+            "ga gmax/exact (n: ratio @gen)"
+        )?;
         for (_, r) in &rows {
-            let q: Vec<String> = r.quality.iter().map(|q| format!("{}: {} @{}", q.fingers, q.ratio.map_or("-".into(), |x| format!("{x:.4}")), q.found_at)).collect();
+            let q: Vec<String> = r
+                .quality
+                .iter()
+                .map(|q| {
+                    format!(
+                        "{}: {} @{}",
+                        q.fingers,
+                        q.ratio.map_or("-".into(), |x| format!("{x:.4}")),
+                        q.found_at
+                    )
+                })
+                .collect();
             writeln!(
                 out,
                 "{:<22} {:>5} | {:>9} {:>10} | {:>9.3} {:>10} | {:>9.3} {:>10} | {:>5} | {}",
                 truncate(&r.name, 22),
                 r.pivots,
-                r.exhaustive.as_ref().map_or("-".into(), |x| format!("{:.3}", x.ms)),
-                r.exhaustive.as_ref().map_or("-".into(), |x| fmt_opt(x.margin)),
+                r.exhaustive
+                    .as_ref()
+                    .map_or("-".into(), |x| format!("{:.3}", x.ms)),
+                r.exhaustive
+                    .as_ref()
+                    .map_or("-".into(), |x| fmt_opt(x.margin)),
                 r.exact.ms,
                 fmt_opt(r.exact.margin),
                 r.ga.ms,
@@ -260,10 +385,17 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
             s["ga_median_found_at"].as_f64().unwrap_or(f64::NAN),
         )?;
     }
-    Ok(if compared > agree_n { EXIT_FAILURE } else { EXIT_OK })
+    Ok(if compared > agree_n {
+        EXIT_FAILURE
+    } else {
+        EXIT_OK
+    })
 }
 
 fn truncate(s: &str, n: usize) -> String {
-    if s.chars().count() <= n { s.to_string() } else { s.chars().take(n - 1).collect::<String>() + "…" }
+    if s.chars().count() <= n {
+        s.to_string()
+    } else {
+        s.chars().take(n - 1).collect::<String>() + "…"
+    }
 }
-

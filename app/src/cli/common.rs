@@ -52,17 +52,31 @@ pub struct PlanFlags {
 impl PlanFlags {
     /// The planner parameters these flags describe.
     pub fn to_params(&self) -> Result<PlanParams, CliError> {
-        let solver = SolverKind::parse(&self.solver)
-            .ok_or_else(|| CliError::input(format!("--solver {}: expected exhaustive, exact, ga or auto", self.solver)))?;
+        let solver = SolverKind::parse(&self.solver).ok_or_else(|| {
+            CliError::input(format!(
+                "--solver {}: expected exhaustive, exact, ga or auto",
+                self.solver
+            ))
+        })?;
         let tau = match self.tau_rule.as_str() {
             "default" => TauRule::default(),
-            "paper" => TauRule::Paper { px_per_unit: self.px_per_unit },
-            other => return Err(CliError::input(format!("--tau-rule {other}: expected default or paper"))),
+            "paper" => TauRule::Paper {
+                px_per_unit: self.px_per_unit,
+            },
+            other => {
+                return Err(CliError::input(format!(
+                    "--tau-rule {other}: expected default or paper"
+                )))
+            }
         };
         let scatter = match self.scatter.as_str() {
             "perimeter" => ScatterKind::Perimeter,
             "pairwise" => ScatterKind::PairwiseSum,
-            other => return Err(CliError::input(format!("--scatter {other}: expected perimeter or pairwise"))),
+            other => {
+                return Err(CliError::input(format!(
+                    "--scatter {other}: expected perimeter or pairwise"
+                )))
+            }
         };
         let mut p = PlanParams {
             pivots: self.pivots,

@@ -40,12 +40,18 @@ pub struct CliError {
 impl CliError {
     /// Bad input or parameters (exit 2).
     pub fn input(message: impl std::fmt::Display) -> Self {
-        Self { code: EXIT_BAD_INPUT, message: message.to_string() }
+        Self {
+            code: EXIT_BAD_INPUT,
+            message: message.to_string(),
+        }
     }
 
     /// Any other failure (exit 1).
     pub fn failure(message: impl std::fmt::Display) -> Self {
-        Self { code: EXIT_FAILURE, message: message.to_string() }
+        Self {
+            code: EXIT_FAILURE,
+            message: message.to_string(),
+        }
     }
 }
 
@@ -90,11 +96,17 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         Ok(c) => c,
         Err(e) => {
             let code = match e.kind() {
-                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => EXIT_OK,
+                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => {
+                    EXIT_OK
+                }
                 _ => EXIT_BAD_INPUT,
             };
             let text = e.render().to_string();
-            let _ = if code == EXIT_OK { write!(out, "{text}") } else { write!(err, "{text}") };
+            let _ = if code == EXIT_OK {
+                write!(out, "{text}")
+            } else {
+                write!(err, "{text}")
+            };
             return code;
         }
     };

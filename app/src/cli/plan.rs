@@ -29,7 +29,8 @@ pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&args.shape)?;
     let params = args.flags.to_params()?;
     let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
-        plan_with_recorder(&shape, &params, rec).map_err(|e| CliError::input(format!("{}: {e}", args.shape)))
+        plan_with_recorder(&shape, &params, rec)
+            .map_err(|e| CliError::input(format!("{}: {e}", args.shape)))
     })?;
     if args.json {
         let text = serde_json::to_string_pretty(&plan_json(&report)).map_err(CliError::failure)?;
@@ -37,5 +38,9 @@ pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
     } else {
         write!(out, "{}", plan_table(&report))?;
     }
-    Ok(if report.plan().is_some() { EXIT_OK } else { EXIT_NO_CAGE })
+    Ok(if report.plan().is_some() {
+        EXIT_OK
+    } else {
+        EXIT_NO_CAGE
+    })
 }

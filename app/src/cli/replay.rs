@@ -6,11 +6,12 @@ use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::input::Shape;
 use caging_planner::plan::plan_with_recorder;
 use caging_planner::replay::experiment::{
-    resolution, table2, units_per_cm, ResolutionParams, ResolutionRow, Table2Params, Table2Row, Tally, PAPER_TABLE2,
+    resolution, table2, units_per_cm, ResolutionParams, ResolutionRow, Table2Params, Table2Row,
+    Tally, PAPER_TABLE2,
 };
 use caging_planner::replay::{
-    default_threads, parallel_map, replay, replay_setup, trial_seed, PerceptionError, ProbeParams, ReplayError,
-    ReplayParams, ReplayResult, ReplaySetup,
+    default_threads, parallel_map, replay, replay_setup, trial_seed, PerceptionError, ProbeParams,
+    ReplayError, ReplayParams, ReplayResult, ReplaySetup,
 };
 use caging_planner::Vec2;
 use clap::Args;
@@ -102,7 +103,10 @@ pub struct ResolutionArgs {
 
 fn replay_error(e: ReplayError) -> CliError {
     match e {
-        ReplayError::NoPlan => CliError { code: EXIT_NO_CAGE, message: e.to_string() },
+        ReplayError::NoPlan => CliError {
+            code: EXIT_NO_CAGE,
+            message: e.to_string(),
+        },
         ReplayError::Params(_) => CliError::input(e),
         _ => CliError::failure(e),
     }
@@ -129,15 +133,24 @@ fn length_scale(shape: &Shape) -> f64 {
 fn parse_error(text: &str, scale: f64) -> Result<PerceptionError, CliError> {
     if text == "table2" {
         let e = PerceptionError::table2();
-        return Ok(PerceptionError { max_translation: e.max_translation * scale, ..e });
+        return Ok(PerceptionError {
+            max_translation: e.max_translation * scale,
+            ..e
+        });
     }
     let parts: Vec<f64> = text.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
         CliError::input(format!("--error {text}: expected T,R,S (translation, rotation in degrees, scale) or table2"))
     })?;
     let [t, r, s] = parts[..] else {
-        return Err(CliError::input(format!("--error {text}: expected three numbers T,R,S")));
+        return Err(CliError::input(format!(
+            "--error {text}: expected three numbers T,R,S"
+        )));
     };
-    Ok(PerceptionError { max_translation: t, max_rotation: r.to_radians(), max_scale: s })
+    Ok(PerceptionError {
+        max_translation: t,
+        max_rotation: r.to_radians(),
+        max_scale: s,
+    })
 }
 
 fn xy(v: Vec2) -> Value {
@@ -186,7 +199,11 @@ fn tally_text(t: &Tally) -> String {
         t.immobilised,
         t.stalled,
         t.escaped,
-        if t.unplanned > 0 { format!(", no plan {}", t.unplanned) } else { String::new() }
+        if t.unplanned > 0 {
+            format!(", no plan {}", t.unplanned)
+        } else {
+            String::new()
+        }
     )
 }
 
@@ -215,15 +232,34 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
     let mut plan_params = a.flags.to_params()?;
     plan_params.finger_radius = params.finger_radius;
     let threads = a.threads.unwrap_or_else(default_threads);
-    let seeds: Vec<u64> = (0..a.trials as u64).map(|i| trial_seed(a.flags.seed, i)).collect();
+    let seeds: Vec<u64> = (0..a.trials as u64)
+        .map(|i| trial_seed(a.flags.seed, i))
+        .collect();
     let (report, first) = with_recorder(a.save.as_ref(), "caging_replay", |rec| {
-        let report = plan_with_recorder(&shape, &plan_params, rec).map_err(|e| CliError::input(format!("{}: {e}", a.shape)))?;
-        let first = replay(&report, &ReplayParams { seed: seeds[0], ..params.clone() }, rec).map_err(replay_error)?;
+        let report = plan_with_recorder(&shape, &plan_params, rec)
+            .map_err(|e| CliError::input(format!("{}: {e}", a.shape)))?;
+        let first = replay(
+            &report,
+            &ReplayParams {
+                seed: seeds[0],
+                ..params.clone()
+            },
+            rec,
+        )
+        .map_err(replay_error)?;
         Ok((report, first))
     })?;
     let setup = ReplaySetup::from_report(&report).map_err(replay_error)?;
     let rest = parallel_map(a.trials - 1, threads, |i| {
-        replay_setup(&setup, &ReplayParams { seed: seeds[i + 1], record_every: 0, ..params.clone() }, &mut ())
+        replay_setup(
+            &setup,
+            &ReplayParams {
+                seed: seeds[i + 1],
+                record_every: 0,
+                ..params.clone()
+            },
+            &mut (),
+        )
     });
     let mut results = vec![first];
     for r in rest {
@@ -248,7 +284,11 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
             "success_rate": tally.success_rate(),
             "pass": tally.pass(),
         });
-        writeln!(out, "{}", serde_json::to_string_pretty(&v).map_err(CliError::failure)?)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&v).map_err(CliError::failure)?
+        )?;
         return Ok(EXIT_OK);
     }
     let e = &params.error;
@@ -274,7 +314,17 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
         params.probes.contract_probes
     )?;
     for (i, (r, s)) in results.iter().zip(&seeds).enumerate() {
-        writeln!(out, "trial {i} (seed {s}): {}", caging_planner::replay::verdict_text(r, &ReplayParams { seed: *s, ..params.clone() }))?;
+        writeln!(
+            out,
+            "trial {i} (seed {s}): {}",
+            caging_planner::replay::verdict_text(
+                r,
+                &ReplayParams {
+                    seed: *s,
+                    ..params.clone()
+                }
+            )
+        )?;
     }
     writeln!(out, "{}", tally_text(&tally))?;
     Ok(EXIT_OK)
@@ -282,7 +332,11 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
 
 fn omega_label(w: f64) -> String {
     let inv = 1.0 / w;
-    if (inv - inv.round()).abs() < 1e-9 { format!("ω=1/{}", inv.round()) } else { format!("ω={w}") }
+    if (inv - inv.round()).abs() < 1e-9 {
+        format!("ω=1/{}", inv.round())
+    } else {
+        format!("ω={w}")
+    }
 }
 
 /// The Table 2 text: ours beside the paper's.
@@ -305,16 +359,24 @@ pub fn table2_text(rows: &[Table2Row], params: &Table2Params) -> String {
     }
     s.push('\n');
     for row in rows {
-        s.push_str(&format!("{:<12}{:>8}{:>9.4} ", row.target, row.fingers, row.margin));
+        s.push_str(&format!(
+            "{:<12}{:>8}{:>9.4} ",
+            row.target, row.fingers, row.margin
+        ));
         for c in &row.cells {
             let verdict = if c.tally.pass() { "Pass" } else { "Fail" };
-            s.push_str(&format!("{:>13}", format!("{verdict} {:>3.0}%", 100.0 * c.tally.success_rate())));
+            s.push_str(&format!(
+                "{:>13}",
+                format!("{verdict} {:>3.0}%", 100.0 * c.tally.success_rate())
+            ));
         }
         s.push('\n');
         if let Some((_, b, passes)) = PAPER_TABLE2.iter().find(|(t, _, _)| *t == row.target) {
             s.push_str(&format!("{:<12}{:>8}{:>9.4} ", "  paper", "", b));
             for &w in &params.omegas {
-                let k = caging_planner::replay::experiment::TABLE2_OMEGAS.iter().position(|&o| (o - w).abs() < 1e-12);
+                let k = caging_planner::replay::experiment::TABLE2_OMEGAS
+                    .iter()
+                    .position(|&o| (o - w).abs() < 1e-12);
                 let text = k.map_or("-", |k| if passes[k] { "Pass" } else { "Fail" });
                 s.push_str(&format!("{:>13}", format!("{text}     ")));
             }
@@ -346,13 +408,28 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1"));
     }
-    let params = Table2Params { trials: a.trials, seed: a.seed, threads: a.threads.unwrap_or_else(default_threads), ..Table2Params::default() };
+    let params = Table2Params {
+        trials: a.trials,
+        seed: a.seed,
+        threads: a.threads.unwrap_or_else(default_threads),
+        ..Table2Params::default()
+    };
     let t = Instant::now();
     let rows = table2(&params).map_err(replay_error)?;
     let cells: usize = rows.iter().map(|r| r.cells.len()).sum();
-    writeln!(err, "table2: {} trials in {:.2} s on {} threads", cells * a.trials, t.elapsed().as_secs_f64(), params.threads)?;
+    writeln!(
+        err,
+        "table2: {} trials in {:.2} s on {} threads",
+        cells * a.trials,
+        t.elapsed().as_secs_f64(),
+        params.threads
+    )?;
     if a.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&table2_json(&rows)).map_err(CliError::failure)?)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&table2_json(&rows)).map_err(CliError::failure)?
+        )?;
     } else {
         write!(out, "{}", table2_text(&rows, &params))?;
     }
@@ -362,7 +439,8 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
 fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionParams) -> String {
     let per_cm = units_per_cm(&shape.units).unwrap_or(1.0);
     let outer = shape.outer_polygon(8);
-    let width = outer.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max) - outer.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+    let width = outer.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
+        - outer.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
     let mut s = format!(
         "resolution: {} ({:.1} cm wide), {} trials per resolution at seeded sub-pixel offsets; plan on the traced mask, replay on the true outline (ω = {}, probes {} + {}, finger radius {} {})\n",
         shape.name,
@@ -376,7 +454,15 @@ fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionPar
     );
     s.push_str(&format!(
         "{:>7}{:>11}{:>12}{:>12}{:>9}{:>10}{:>13}{:>9}{:>9}\n",
-        "px/cm", "px across", "boundary", "mean b", "planned", "success", "immobilised", "stalled", "escaped"
+        "px/cm",
+        "px across",
+        "boundary",
+        "mean b",
+        "planned",
+        "success",
+        "immobilised",
+        "stalled",
+        "escaped"
     ));
     for r in rows {
         let t = &r.tally;
@@ -400,12 +486,20 @@ fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionPar
 pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&a.shape)?;
     let Some(per_cm) = units_per_cm(&shape.units) else {
-        return Err(CliError::input(format!("{}: the resolution experiment needs metric units (m, cm, mm), not {:?}", a.shape, shape.units)));
+        return Err(CliError::input(format!(
+            "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
+            a.shape, shape.units
+        )));
     };
     if a.trials == 0 || a.px_per_cm.is_empty() {
-        return Err(CliError::input("--trials and --px-per-cm must not be empty"));
+        return Err(CliError::input(
+            "--trials and --px-per-cm must not be empty",
+        ));
     }
-    let replay = ReplayParams { omega: a.omega, ..ReplayParams::default().scaled(per_cm / 0.01) };
+    let replay = ReplayParams {
+        omega: a.omega,
+        ..ReplayParams::default().scaled(per_cm / 0.01)
+    };
     let params = ResolutionParams {
         px_per_cm: a.px_per_cm.clone(),
         trials: a.trials,
@@ -416,7 +510,12 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
     };
     let t = Instant::now();
     let rows = resolution(&shape, &params).map_err(replay_error)?;
-    writeln!(err, "resolution: {} trials in {:.2} s", rows.len() * a.trials, t.elapsed().as_secs_f64())?;
+    writeln!(
+        err,
+        "resolution: {} trials in {:.2} s",
+        rows.len() * a.trials,
+        t.elapsed().as_secs_f64()
+    )?;
     if a.json {
         let v = json!({
             "schema": "caging.resolution/1",
@@ -434,7 +533,11 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
                 "escaped": r.tally.escaped,
             })).collect::<Vec<_>>(),
         });
-        writeln!(out, "{}", serde_json::to_string_pretty(&v).map_err(CliError::failure)?)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&v).map_err(CliError::failure)?
+        )?;
     } else {
         write!(out, "{}", resolution_text(&shape, &rows, &params))?;
     }

@@ -37,13 +37,20 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
     };
     let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
     let Some(path) = args.screenshot else {
-        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage).map_err(CliError::failure)?;
+        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage)
+            .map_err(CliError::failure)?;
         return Ok(EXIT_OK);
     };
     // Validate the shape first so a bad file exits 2 like the other subcommands.
     source.load().map_err(CliError::input)?;
     let size = parse_size(&args.size)?;
-    let req = ScreenshotRequest { source, stage: stage.unwrap_or(ViewStage::Plan), path: path.clone(), size, show_timings: args.timings };
+    let req = ScreenshotRequest {
+        source,
+        stage: stage.unwrap_or(ViewStage::Plan),
+        path: path.clone(),
+        size,
+        show_timings: args.timings,
+    };
     screenshot(&req).map_err(CliError::failure)?;
     writeln!(out, "wrote {}", path.display())?;
     Ok(EXIT_OK)
@@ -63,7 +70,9 @@ fn parse_size(s: &str) -> Result<[f32; 2], CliError> {
 /// display (no `DISPLAY` or `WAYLAND_DISPLAY`), the same plan printed as a table instead, so the
 /// README's run command does the main job everywhere.
 pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
-    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|x| !x.is_empty()));
     if !has_display {
         writeln!(err, "caging: no display (DISPLAY/WAYLAND_DISPLAY unset): planning the default shape headless; `caging view --screenshot F.png` renders the viewer")?;
         let args = super::plan::PlanArgs {

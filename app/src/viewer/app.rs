@@ -6,9 +6,9 @@ use super::export::{self, ExportKind};
 use super::file_dialog::FileDialog;
 use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
+use super::replay::{self, ReplayRun};
 use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
 use super::state::Settings;
-use super::replay::{self, ReplayRun};
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
 use super::worker::Job;
@@ -68,7 +68,10 @@ impl ViewerApp {
             Ok(shape) => (Session::new(source, shape), None),
             Err(e) => (
                 Session::new(ShapeSource::Builtin("polygon".into()), builtin::polygon()),
-                Some(Status { text: format!("could not open {}: {e}", source.label()), error: true }),
+                Some(Status {
+                    text: format!("could not open {}: {e}", source.label()),
+                    error: true,
+                }),
             ),
         };
         let mut app = Self {
@@ -97,8 +100,15 @@ impl ViewerApp {
 
     /// The app eframe creates: settings from storage, `path` (a file or built-in name) if given.
     pub fn from_creation_context(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> Self {
-        let settings: Settings = cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).unwrap_or_default();
-        Self::build(settings, path.map(|p| ShapeSource::from_arg(&p)), Some(&cc.egui_ctx))
+        let settings: Settings = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, STORAGE_KEY))
+            .unwrap_or_default();
+        Self::build(
+            settings,
+            path.map(|p| ShapeSource::from_arg(&p)),
+            Some(&cc.egui_ctx),
+        )
     }
 
     /// Queues a command (as a panel would); it is applied at the end of the next frame.
@@ -122,8 +132,12 @@ impl ViewerApp {
         match ctx {
             Some(ctx) if !is_quick(&params) => {
                 let shape = self.session.shape.clone();
-                let total = params.ga.generations * 2 * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
-                let job = Job::spawn("planning", total, ctx, move |tick| analyse(&shape, &params, Some(tick)));
+                let total = params.ga.generations
+                    * 2
+                    * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
+                let job = Job::spawn("planning", total, ctx, move |tick| {
+                    analyse(&shape, &params, Some(tick))
+                });
                 self.job = Some((self.serial, job));
             }
             _ => {
@@ -155,12 +169,18 @@ impl ViewerApp {
     }
 
     fn run_replay(&mut self, ctx: Option<&egui::Context>) {
-        let (shape, params, controls) = (self.session.shape.clone(), self.settings.params.to_params(), self.settings.replay.clone());
+        let (shape, params, controls) = (
+            self.session.shape.clone(),
+            self.settings.params.to_params(),
+            self.settings.replay.clone(),
+        );
         self.session.replay = None;
         self.replay_playing = false;
         match ctx {
             Some(ctx) => {
-                let job = Job::spawn("replaying", 0, ctx, move |_tick| replay::run(&shape, &params, &controls));
+                let job = Job::spawn("replaying", 0, ctx, move |_tick| {
+                    replay::run(&shape, &params, &controls)
+                });
                 self.replay_job = Some((self.serial, job));
             }
             None => self.session.replay = Some(replay::run(&shape, &params, &controls)),
@@ -171,9 +191,12 @@ impl ViewerApp {
         if !self.replay_playing {
             return;
         }
-        let Some(Ok(run)) = &self.session.replay else { return self.replay_playing = false };
+        let Some(Ok(run)) = &self.session.replay else {
+            return self.replay_playing = false;
+        };
         let end = run.result.frames.last().map_or(0.0, |f| f.time);
-        self.session.replay_time += f64::from(ctx.input(|i| i.stable_dt) * self.settings.replay.speed);
+        self.session.replay_time +=
+            f64::from(ctx.input(|i| i.stable_dt) * self.settings.replay.speed);
         if self.session.replay_time >= end {
             self.session.replay_time = end;
             self.replay_playing = false;
@@ -188,8 +211,16 @@ impl ViewerApp {
         }
     }
 
-    fn set_shape(&mut self, source: ShapeSource, shape: caging_planner::input::Shape, ctx: Option<&egui::Context>) {
-        self.status = Some(Status { text: format!("opened {}", source.label()), error: false });
+    fn set_shape(
+        &mut self,
+        source: ShapeSource,
+        shape: caging_planner::input::Shape,
+        ctx: Option<&egui::Context>,
+    ) {
+        self.status = Some(Status {
+            text: format!("opened {}", source.label()),
+            error: false,
+        });
         self.settings.shape = source.clone();
         if let ShapeSource::File(p) = &source {
             self.settings.last_folder = p.parent().map(PathBuf::from);
@@ -260,7 +291,12 @@ impl ViewerApp {
     }
 
     fn drag(&mut self, k: usize, world: caging_planner::kernel::Vec2, snap: bool) {
-        let (Some(a), Some(f)) = (self.session.analysis.as_ref(), self.session.fingers.as_mut()) else { return };
+        let (Some(a), Some(f)) = (
+            self.session.analysis.as_ref(),
+            self.session.fingers.as_mut(),
+        ) else {
+            return;
+        };
         if k >= f.len() {
             return;
         }
@@ -271,15 +307,23 @@ impl ViewerApp {
     }
 
     fn show_candidate(&mut self, i: usize) {
-        let Some(a) = self.session.analysis.as_ref() else { return };
-        let Some(c) = a.candidates.as_ref().ok().and_then(|c| c.get(i)) else { return };
+        let Some(a) = self.session.analysis.as_ref() else {
+            return;
+        };
+        let Some(c) = a.candidates.as_ref().ok().and_then(|c| c.get(i)) else {
+            return;
+        };
         self.session.fingers = Some(Fingers::of_candidate(a, c, i));
         self.session.candidate = Some(i);
         self.settings.stage = ViewStage::Plan;
     }
 
     fn toggle_play(&mut self) {
-        let n = self.session.analysis.as_ref().map_or(0, |a| a.generations.len());
+        let n = self
+            .session
+            .analysis
+            .as_ref()
+            .map_or(0, |a| a.generations.len());
         if n == 0 {
             self.playing = false;
             return;
@@ -296,7 +340,11 @@ impl ViewerApp {
                 Some(a) => export::export_plan_json(&a.report, &path),
                 None => Err("there is no plan to export".into()),
             },
-            ExportKind::Recording => export::export_recording(&self.session.shape, &self.settings.params.to_params(), &path),
+            ExportKind::Recording => export::export_recording(
+                &self.session.shape,
+                &self.settings.params.to_params(),
+                &path,
+            ),
             ExportKind::CanvasPng => return self.export_png(path, ctx),
         };
         match result {
@@ -320,9 +368,19 @@ impl ViewerApp {
     }
 
     fn open_in_rerun(&mut self) {
-        let Some(rerun) = self.rerun.clone() else { return };
-        let path = std::env::temp_dir().join(format!("caging-{}-{}.rrd", self.session.shape.name, std::process::id()));
-        match export::export_recording(&self.session.shape, &self.settings.params.to_params(), &path) {
+        let Some(rerun) = self.rerun.clone() else {
+            return;
+        };
+        let path = std::env::temp_dir().join(format!(
+            "caging-{}-{}.rrd",
+            self.session.shape.name,
+            std::process::id()
+        ));
+        match export::export_recording(
+            &self.session.shape,
+            &self.settings.params.to_params(),
+            &path,
+        ) {
             Ok(()) => match std::process::Command::new(&rerun).arg(&path).spawn() {
                 Ok(_) => self.info(format!("opened {} in Rerun", path.display())),
                 Err(e) => self.error(format!("could not start {}: {e}", rerun.display())),
@@ -344,7 +402,11 @@ impl ViewerApp {
             }
             if i.key_pressed(egui::Key::Space) {
                 let replay = self.settings.stage == ViewStage::Replay;
-                self.pending.push(if replay { Command::ToggleReplay } else { Command::TogglePlay });
+                self.pending.push(if replay {
+                    Command::ToggleReplay
+                } else {
+                    Command::TogglePlay
+                });
             }
             if i.key_pressed(egui::Key::R) {
                 self.pending.push(Command::Replan);
@@ -358,7 +420,8 @@ impl ViewerApp {
     fn dropped_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for f in dropped {
-            self.pending.push(Command::Open(ShapeSource::File(f.path().to_path_buf())));
+            self.pending
+                .push(Command::Open(ShapeSource::File(f.path().to_path_buf())));
         }
     }
 
@@ -366,7 +429,11 @@ impl ViewerApp {
         if !self.playing {
             return;
         }
-        let n = self.session.analysis.as_ref().map_or(0, |a| a.generations.len());
+        let n = self
+            .session
+            .analysis
+            .as_ref()
+            .map_or(0, |a| a.generations.len());
         self.play_clock += ctx.input(|i| i.stable_dt) * self.settings.play_speed;
         while self.play_clock >= 1.0 {
             self.play_clock -= 1.0;
@@ -381,8 +448,20 @@ impl ViewerApp {
 
     fn status_bar(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         ui.horizontal(|ui| {
-            let plan = self.job.as_ref().map(|(_, j)| (j.label.clone(), j.fraction(), format!("{} generations · {:.1} s", j.ticks(), j.elapsed())));
-            let replay = self.replay_job.as_ref().map(|(_, j)| (j.label.clone(), j.fraction(), format!("{:.1} s", j.elapsed())));
+            let plan = self.job.as_ref().map(|(_, j)| {
+                (
+                    j.label.clone(),
+                    j.fraction(),
+                    format!("{} generations · {:.1} s", j.ticks(), j.elapsed()),
+                )
+            });
+            let replay = self.replay_job.as_ref().map(|(_, j)| {
+                (
+                    j.label.clone(),
+                    j.fraction(),
+                    format!("{:.1} s", j.elapsed()),
+                )
+            });
             if let Some((label, fraction, detail)) = plan.or(replay) {
                 ui.spinner();
                 let bar = match fraction {
@@ -397,7 +476,11 @@ impl ViewerApp {
                 ui.separator();
             }
             if let Some(s) = &self.status {
-                let color = if s.error { super::palette::LIMITING } else { ui.visuals().text_color() };
+                let color = if s.error {
+                    super::palette::LIMITING
+                } else {
+                    ui.visuals().text_color()
+                };
                 ui.colored_label(color, &s.text);
             }
         });
@@ -422,33 +505,56 @@ impl ViewerApp {
             panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
         });
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, &mut commands));
-        egui::Panel::left("controls").default_size(270.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                panels::shapes_panel(ui, &self.session.source, &mut commands);
-                ui.separator();
-                if panels::params_panel(ui, &mut self.settings) {
-                    if is_quick(&self.settings.params.to_params()) {
-                        commands.push(Command::Replan);
-                    } else {
-                        self.dirty = true;
+        egui::Panel::left("controls")
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panels::shapes_panel(ui, &self.session.source, &mut commands);
+                    ui.separator();
+                    if panels::params_panel(ui, &mut self.settings) {
+                        if is_quick(&self.settings.params.to_params()) {
+                            commands.push(Command::Replan);
+                        } else {
+                            self.dirty = true;
+                        }
                     }
-                }
-                ui.separator();
-                panels::layers_panel(ui, &mut self.settings);
-                ui.separator();
-                let stem = self.session.shape.name.clone();
-                panels::export_panel(ui, &mut self.export_folder, &stem, self.rerun.is_some(), &mut commands);
+                    ui.separator();
+                    panels::layers_panel(ui, &mut self.settings);
+                    ui.separator();
+                    let stem = self.session.shape.name.clone();
+                    panels::export_panel(
+                        ui,
+                        &mut self.export_folder,
+                        &stem,
+                        self.rerun.is_some(),
+                        &mut commands,
+                    );
+                });
             });
-        });
-        egui::Panel::right("inspector").default_size(360.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                let playing = if self.settings.stage == ViewStage::Replay { self.replay_playing } else { self.playing };
-                let busy = self.replay_job.is_some();
-                inspector(ui, &self.session, &mut self.settings, &mut self.sort, playing, busy, &mut commands);
+        egui::Panel::right("inspector")
+            .default_size(360.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    let playing = if self.settings.stage == ViewStage::Replay {
+                        self.replay_playing
+                    } else {
+                        self.playing
+                    };
+                    let busy = self.replay_job.is_some();
+                    inspector(
+                        ui,
+                        &self.session,
+                        &mut self.settings,
+                        &mut self.sort,
+                        playing,
+                        busy,
+                        &mut commands,
+                    );
+                });
             });
-        });
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            self.canvas.show(ui, &self.session, &self.settings, &mut commands);
+            self.canvas
+                .show(ui, &self.session, &self.settings, &mut commands);
         });
         if let Some(p) = self.dialog.ui(&ctx) {
             commands.push(Command::Open(ShapeSource::File(p)));

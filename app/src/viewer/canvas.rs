@@ -74,11 +74,21 @@ impl CanvasView {
     }
 
     /// Draws the canvas in `ui`'s remaining space and handles its input.
-    pub fn show(&mut self, ui: &mut egui::Ui, session: &Session, settings: &Settings, commands: &mut Vec<Command>) {
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        session: &Session,
+        settings: &Settings,
+        commands: &mut Vec<Command>,
+    ) {
         let rect = ui.available_rect_before_wrap();
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         let (center, scale) = *self.view.get_or_insert_with(|| fit(session, rect));
-        let mut t = ToScreen { origin: rect.center(), center, scale };
+        let mut t = ToScreen {
+            origin: rect.center(),
+            center,
+            scale,
+        };
         self.interact(ui, &response, &mut t, session, settings, commands);
         self.view = Some((t.center, t.scale));
         self.last = Some((rect, t));
@@ -112,7 +122,11 @@ impl CanvasView {
             match (self.dragging, response.interact_pointer_pos()) {
                 (Some(k), Some(p)) => {
                     let shift = ui.input(|i| i.modifiers.shift);
-                    commands.push(Command::DragFinger { k, world: t.to_world(p), snap: settings.snap_to_boundary != shift });
+                    commands.push(Command::DragFinger {
+                        k,
+                        world: t.to_world(p),
+                        snap: settings.snap_to_boundary != shift,
+                    });
                 }
                 _ => {
                     let d = response.drag_delta();
@@ -132,13 +146,21 @@ impl CanvasView {
             if let Some(p) = response.interact_pointer_pos() {
                 if let Some(k) = nearest_finger(t, session, p).filter(|_| fingers_shown) {
                     commands.push(Command::SelectFinger(k));
-                } else if let Some(i) = nearest_pivot(t, session, p).filter(|_| settings.stage >= ViewStage::Pivots) {
+                } else if let Some(i) =
+                    nearest_pivot(t, session, p).filter(|_| settings.stage >= ViewStage::Pivots)
+                {
                     commands.push(Command::SelectPivot(i));
                 }
             }
         }
         if response.hovered() {
-            let (scroll, zoom, pointer) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta(), i.pointer.hover_pos()));
+            let (scroll, zoom, pointer) = ui.input(|i| {
+                (
+                    i.smooth_scroll_delta.y,
+                    i.zoom_delta(),
+                    i.pointer.hover_pos(),
+                )
+            });
             let factor = zoom * (scroll * 0.002).exp();
             if (factor - 1.0).abs() > 1e-4 {
                 let anchor = pointer.unwrap_or(t.origin);
@@ -160,9 +182,14 @@ fn fit(session: &Session, rect: Rect) -> (Vec2, f32) {
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
-    let r = session.analysis.as_ref().map_or(0.0, |a| a.report.params.finger_radius);
+    let r = session
+        .analysis
+        .as_ref()
+        .map_or(0.0, |a| a.report.params.finger_radius);
     let size = (hi - lo).add_scalar(2.0 * r);
-    let scale = (rect.width() / size.x.max(1e-12) as f32).min(rect.height() / size.y.max(1e-12) as f32) * 0.42;
+    let scale = (rect.width() / size.x.max(1e-12) as f32)
+        .min(rect.height() / size.y.max(1e-12) as f32)
+        * 0.42;
     ((lo + hi) / 2.0, scale.max(1e-3))
 }
 
@@ -173,7 +200,10 @@ fn nearest_finger(t: &ToScreen, session: &Session, p: Pos2) -> Option<usize> {
 
 fn nearest_pivot(t: &ToScreen, session: &Session, p: Pos2) -> Option<usize> {
     let a = session.analysis.as_ref()?;
-    nearest(a.report.pivots.list.iter().map(|q| t.to_screen(q.position)), p)
+    nearest(
+        a.report.pivots.list.iter().map(|q| t.to_screen(q.position)),
+        p,
+    )
 }
 
 fn nearest(points: impl Iterator<Item = Pos2>, p: Pos2) -> Option<usize> {
@@ -190,21 +220,43 @@ fn closed(t: &ToScreen, pts: &[Vec2], stroke: Stroke) -> Shape {
 }
 
 /// Paints every visible layer of `session` at `stage`.
-pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers, stage: ViewStage) {
+pub fn paint(
+    painter: &Painter,
+    t: &ToScreen,
+    session: &Session,
+    layers: &Layers,
+    stage: ViewStage,
+) {
     let on = |flag: bool, from: ViewStage| flag && stage >= from;
     let shape = &session.shape;
     let analysis = session.analysis.as_ref();
-    let err = analysis.map_or(1e-3, |a| 2e-3 * a.report.difference_body.perimeter().max(f64::MIN_POSITIVE));
+    let err = analysis.map_or(1e-3, |a| {
+        2e-3 * a.report.difference_body.perimeter().max(f64::MIN_POSITIVE)
+    });
 
     if let Some(a) = analysis {
         let d = &a.report.difference_body;
         if on(layers.difference_body, ViewStage::Cspace) {
-            painter.add(closed(t, &d.sampled(err), Stroke::new(1.0, palette::DIFFERENCE_BODY.gamma_multiply(0.6))));
-            painter.text(t.to_screen(Vec2::zeros()), Align2::CENTER_CENTER, "D", FontId::proportional(12.0), palette::DIFFERENCE_BODY);
+            painter.add(closed(
+                t,
+                &d.sampled(err),
+                Stroke::new(1.0, palette::DIFFERENCE_BODY.gamma_multiply(0.6)),
+            ));
+            painter.text(
+                t.to_screen(Vec2::zeros()),
+                Align2::CENTER_CENTER,
+                "D",
+                FontId::proportional(12.0),
+                palette::DIFFERENCE_BODY,
+            );
         }
         if on(layers.cc, ViewStage::Cspace) && stage < ViewStage::Plan {
             if let Some(p) = a.report.pivots.list.get(session.selected_pivot) {
-                painter.add(closed(t, &cc_region(d, p.position, err), Stroke::new(1.5, palette::CC)));
+                painter.add(closed(
+                    t,
+                    &cc_region(d, p.position, err),
+                    Stroke::new(1.5, palette::CC),
+                ));
             }
         }
         if on(layers.cc, ViewStage::Plan) && stage == ViewStage::Plan {
@@ -212,14 +264,26 @@ pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers
         }
         if on(layers.hull, ViewStage::Hull) {
             let hull = &a.report.convexified.hull;
-            painter.add(closed(t, &hull.sampled(err), Stroke::new(1.5, palette::HULL)));
+            painter.add(closed(
+                t,
+                &hull.sampled(err),
+                Stroke::new(1.5, palette::HULL),
+            ));
             if !a.report.convexified.convex {
-                painter.add(closed(t, &a.report.convexified.simplified, Stroke::new(1.0, palette::HULL.gamma_multiply(0.5))));
+                painter.add(closed(
+                    t,
+                    &a.report.convexified.simplified,
+                    Stroke::new(1.0, palette::HULL.gamma_multiply(0.5)),
+                ));
             }
         }
     }
     if on(layers.outline, ViewStage::Boundary) {
-        painter.add(closed(t, &shape.outer_polygon(96), Stroke::new(2.0, palette::OUTLINE)));
+        painter.add(closed(
+            t,
+            &shape.outer_polygon(96),
+            Stroke::new(2.0, palette::OUTLINE),
+        ));
         for h in shape.holes() {
             painter.add(closed(t, h, Stroke::new(1.0, palette::OUTLINE)));
         }
@@ -243,18 +307,38 @@ pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers
         let every = (r.pivots.len() / 48).max(1);
         for (i, p) in r.pivots.list.iter().enumerate() {
             let s = t.to_screen(p.position);
-            let selected = i == session.selected_pivot && stage < ViewStage::Plan && stage >= ViewStage::Cspace;
-            painter.circle_filled(s, if selected { 4.5 } else { 3.0 }, if selected { palette::CC } else { palette::PIVOTS });
+            let selected = i == session.selected_pivot
+                && stage < ViewStage::Plan
+                && stage >= ViewStage::Cspace;
+            painter.circle_filled(
+                s,
+                if selected { 4.5 } else { 3.0 },
+                if selected {
+                    palette::CC
+                } else {
+                    palette::PIVOTS
+                },
+            );
             if on(layers.pivot_labels, ViewStage::Pivots) && i % every == 0 {
                 let off = egui::vec2(p.normal.x as f32, -p.normal.y as f32) * 12.0;
-                painter.text(s + off, Align2::CENTER_CENTER, i.to_string(), FontId::monospace(10.0), palette::PIVOTS);
+                painter.text(
+                    s + off,
+                    Align2::CENTER_CENTER,
+                    i.to_string(),
+                    FontId::monospace(10.0),
+                    palette::PIVOTS,
+                );
             }
         }
     }
     if on(layers.population, ViewStage::Search) && stage == ViewStage::Search {
         paint_population(painter, t, session);
     }
-    let replay = session.replay.as_ref().and_then(|r| r.as_ref().ok()).filter(|_| stage == ViewStage::Replay);
+    let replay = session
+        .replay
+        .as_ref()
+        .and_then(|r| r.as_ref().ok())
+        .filter(|_| stage == ViewStage::Replay);
     match replay.and_then(|run| run.frame_at(session.replay_time)) {
         Some(frame) => paint_replay_frame(painter, t, frame),
         None if stage >= ViewStage::Plan => paint_fingers(painter, t, session, layers),
@@ -262,9 +346,16 @@ pub fn paint(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers
     }
 }
 
-fn paint_replay_frame(painter: &Painter, t: &ToScreen, frame: &caging_planner::record::ReplayFrame) {
+fn paint_replay_frame(
+    painter: &Painter,
+    t: &ToScreen,
+    frame: &caging_planner::record::ReplayFrame,
+) {
     let pts: Vec<Pos2> = frame.object.iter().map(|p| t.to_screen(*p)).collect();
-    painter.add(Shape::closed_line(pts, Stroke::new(2.5, Color32::from_rgb(255, 120, 200))));
+    painter.add(Shape::closed_line(
+        pts,
+        Stroke::new(2.5, Color32::from_rgb(255, 120, 200)),
+    ));
     let radius = t.len(frame.finger_radius).max(3.0);
     for (k, p) in frame.fingers.iter().enumerate() {
         painter.circle_filled(t.to_screen(*p), radius, palette::finger_color(k));
@@ -279,7 +370,9 @@ fn paint_replay_frame(painter: &Painter, t: &ToScreen, frame: &caging_planner::r
 }
 
 fn paint_cc(painter: &Painter, t: &ToScreen, session: &Session, err: f64) {
-    let (Some(a), Some(f)) = (session.analysis.as_ref(), session.fingers.as_ref()) else { return };
+    let (Some(a), Some(f)) = (session.analysis.as_ref(), session.fingers.as_ref()) else {
+        return;
+    };
     let n = f.len();
     if n < 2 {
         return;
@@ -288,49 +381,94 @@ fn paint_cc(painter: &Painter, t: &ToScreen, session: &Session, err: f64) {
     let d = &a.report.difference_body;
     for j in [(k + n - 1) % n, (k + 1) % n] {
         let c = palette::finger_color(j);
-        painter.add(closed(t, &cc_region(d, f.list[j].position, err), Stroke::new(1.0, c.gamma_multiply(0.8))));
+        painter.add(closed(
+            t,
+            &cc_region(d, f.list[j].position, err),
+            Stroke::new(1.0, c.gamma_multiply(0.8)),
+        ));
     }
     if let Some(cc) = f.geometry.cc.get(k).filter(|c| c.len() >= 3) {
         let pts: Vec<Pos2> = cc.iter().map(|p| t.to_screen(*p)).collect();
         let fill = palette::finger_color(k).gamma_multiply(0.18);
-        painter.add(Shape::convex_polygon(pts, fill, Stroke::new(1.5, palette::finger_color(k))));
+        painter.add(Shape::convex_polygon(
+            pts,
+            fill,
+            Stroke::new(1.5, palette::finger_color(k)),
+        ));
     }
 }
 
 fn paint_fingers(painter: &Painter, t: &ToScreen, session: &Session, layers: &Layers) {
-    let Some(f) = session.fingers.as_ref() else { return };
+    let Some(f) = session.fingers.as_ref() else {
+        return;
+    };
     let g = &f.geometry;
     let n = f.len();
     if layers.segments {
         for (a, b) in &g.segments {
-            painter.line_segment([t.to_screen(*a), t.to_screen(*b)], Stroke::new(2.0, palette::SEGMENTS));
+            painter.line_segment(
+                [t.to_screen(*a), t.to_screen(*b)],
+                Stroke::new(2.0, palette::SEGMENTS),
+            );
         }
     }
     if !layers.fingers || n == 0 {
         return;
     }
     let k = g.evaluation.limiting_pair;
-    let (pa, pb) = (t.to_screen(f.list[k].position), t.to_screen(f.list[(k + 1) % n].position));
-    painter.add(Shape::dashed_line(&[pa, pb], Stroke::new(2.5, palette::LIMITING), 8.0, 5.0));
+    let (pa, pb) = (
+        t.to_screen(f.list[k].position),
+        t.to_screen(f.list[(k + 1) % n].position),
+    );
+    painter.add(Shape::dashed_line(
+        &[pa, pb],
+        Stroke::new(2.5, palette::LIMITING),
+        8.0,
+        5.0,
+    ));
     let radius = t.len(g.finger_radius).max(6.0);
     for (i, finger) in f.list.iter().enumerate() {
         let s = t.to_screen(finger.position);
         painter.circle_filled(s, radius, palette::finger_color(i));
-        let ring = if i == session.selected_finger { Color32::WHITE } else { Color32::BLACK };
-        painter.circle_stroke(s, radius, Stroke::new(if finger.on_boundary { 1.5 } else { 3.0 }, ring));
-        painter.text(s, Align2::CENTER_CENTER, i.to_string(), FontId::proportional(11.0), Color32::BLACK);
+        let ring = if i == session.selected_finger {
+            Color32::WHITE
+        } else {
+            Color32::BLACK
+        };
+        painter.circle_stroke(
+            s,
+            radius,
+            Stroke::new(if finger.on_boundary { 1.5 } else { 3.0 }, ring),
+        );
+        painter.text(
+            s,
+            Align2::CENTER_CENTER,
+            i.to_string(),
+            FontId::proportional(11.0),
+            Color32::BLACK,
+        );
     }
 }
 
 fn paint_population(painter: &Painter, t: &ToScreen, session: &Session) {
-    let Some(a) = session.analysis.as_ref() else { return };
+    let Some(a) = session.analysis.as_ref() else {
+        return;
+    };
     let piv = &a.report.pivots.list;
     let Some(g) = a.generations.get(session.generation) else {
         // Not a GA: draw each attempt's gmax set (dashed, in the attempt's order).
         for at in &a.report.attempts {
             let Some(set) = &at.best_set else { continue };
-            let pts: Vec<Pos2> = set.iter().chain(set.first()).map(|&i| t.to_screen(piv[i].position)).collect();
-            let c = if at.accepted { Color32::from_rgb(120, 160, 255) } else { Color32::from_gray(110) };
+            let pts: Vec<Pos2> = set
+                .iter()
+                .chain(set.first())
+                .map(|&i| t.to_screen(piv[i].position))
+                .collect();
+            let c = if at.accepted {
+                Color32::from_rgb(120, 160, 255)
+            } else {
+                Color32::from_gray(110)
+            };
             painter.add(Shape::dashed_line(&pts, Stroke::new(1.5, c), 6.0, 4.0));
             for (k, p) in pts.iter().take(set.len()).enumerate() {
                 painter.circle_filled(*p, 5.0, palette::finger_color(k));
@@ -347,10 +485,21 @@ fn paint_population(painter: &Painter, t: &ToScreen, session: &Session) {
     }
     for (i, &c) in count.iter().enumerate().filter(|(_, c)| **c > 0) {
         let r = 3.0 + 9.0 * (c as f32 / g.population.len() as f32).sqrt();
-        painter.circle_filled(t.to_screen(piv[i].position), r, Color32::from_rgba_unmultiplied(120, 160, 255, 70));
+        painter.circle_filled(
+            t.to_screen(piv[i].position),
+            r,
+            Color32::from_rgba_unmultiplied(120, 160, 255, 70),
+        );
     }
-    let best: Vec<Pos2> = g.best.iter().map(|&i| t.to_screen(piv[i].position)).collect();
-    painter.add(Shape::closed_line(best.clone(), Stroke::new(1.5, Color32::from_rgb(120, 160, 255))));
+    let best: Vec<Pos2> = g
+        .best
+        .iter()
+        .map(|&i| t.to_screen(piv[i].position))
+        .collect();
+    painter.add(Shape::closed_line(
+        best.clone(),
+        Stroke::new(1.5, Color32::from_rgb(120, 160, 255)),
+    ));
     for (k, p) in best.iter().enumerate() {
         painter.circle_filled(*p, 5.0, palette::finger_color(k));
     }
@@ -364,7 +513,9 @@ fn hover_text(t: &ToScreen, session: &Session, settings: &Settings, pos: Pos2) -
             let n = f.len();
             let e = &f.geometry.evaluation;
             let finger = &f.list[k];
-            let pivot = finger.pivot.map_or("dragged".to_string(), |i| format!("pivot {i}"));
+            let pivot = finger
+                .pivot
+                .map_or("dragged".to_string(), |i| format!("pivot {i}"));
             return Some(format!(
                 "finger {k} ({pivot})\nx = {:.6}, y = {:.6} {u}\nnormal {:.1}°\nmargin a_{k} = {:.6} {u}\nslack to {} = {:.6}, to {} = {:.6}",
                 finger.position.x,
@@ -410,5 +561,11 @@ fn paint_legend(painter: &Painter, rect: Rect, session: &Session, settings: &Set
         settings.stage.index() + 1,
         ViewStage::ALL.len()
     );
-    painter.text(rect.left_top() + egui::vec2(8.0, 8.0), Align2::LEFT_TOP, text, FontId::proportional(13.0), Color32::GRAY);
+    painter.text(
+        rect.left_top() + egui::vec2(8.0, 8.0),
+        Align2::LEFT_TOP,
+        text,
+        FontId::proportional(13.0),
+        Color32::GRAY,
+    );
 }

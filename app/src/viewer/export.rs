@@ -30,7 +30,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
 }
 
 fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or_else(|| "export".into(), |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(|| "export".into(), |n| n.to_string_lossy().into_owned());
     path.with_file_name(format!(".{name}.partial"))
 }
 
@@ -48,18 +50,29 @@ pub fn export_recording(shape: &Shape, params: &PlanParams, path: &Path) -> Resu
 }
 
 /// Crops `image` (the whole window) to `rect` (points) and writes it as PNG.
-pub fn export_png(image: &egui::ColorImage, rect: egui::Rect, pixels_per_point: f32, path: &Path) -> Result<(), String> {
+pub fn export_png(
+    image: &egui::ColorImage,
+    rect: egui::Rect,
+    pixels_per_point: f32,
+    path: &Path,
+) -> Result<(), String> {
     let crop = image.region(&rect, Some(pixels_per_point));
     let [w, h] = crop.size;
     let rgba: Vec<u8> = crop.pixels.iter().flat_map(|c| c.to_array()).collect();
     let img = image::RgbaImage::from_raw(w as u32, h as u32, rgba).ok_or("bad image size")?;
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(|e| e.to_string())?;
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| e.to_string())?;
     write_atomic(path, &bytes)
 }
 
 /// The `rerun` viewer on the PATH, if any.
 pub fn rerun_on_path() -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path).map(|d| d.join("rerun")).find(|p| p.is_file())
+    std::env::split_paths(&path)
+        .map(|d| d.join("rerun"))
+        .find(|p| p.is_file())
 }

@@ -65,22 +65,37 @@ pub enum Command {
 /// The stepper bar: one button per stage, back / forward, re-plan.
 pub fn stepper_bar(ui: &mut Ui, settings: &Settings, dirty: bool, commands: &mut Vec<Command>) {
     ui.horizontal(|ui| {
-        if ui.button("< back").on_hover_text("previous stage (Left arrow)").clicked() {
+        if ui
+            .button("< back")
+            .on_hover_text("previous stage (Left arrow)")
+            .clicked()
+        {
             commands.push(Command::Step(-1));
         }
         for (i, s) in ViewStage::ALL.iter().enumerate() {
             if i > 0 {
                 ui.label(">");
             }
-            if ui.selectable_label(settings.stage == *s, s.name()).clicked() {
+            if ui
+                .selectable_label(settings.stage == *s, s.name())
+                .clicked()
+            {
                 commands.push(Command::SetStage(*s));
             }
         }
-        if ui.button("forward >").on_hover_text("next stage (Right arrow)").clicked() {
+        if ui
+            .button("forward >")
+            .on_hover_text("next stage (Right arrow)")
+            .clicked()
+        {
             commands.push(Command::Step(1));
         }
         ui.separator();
-        let replan = egui::Button::new(if dirty { "Re-plan (R) *" } else { "Re-plan (R)" });
+        let replan = egui::Button::new(if dirty {
+            "Re-plan (R) *"
+        } else {
+            "Re-plan (R)"
+        });
         if ui.add(replan).clicked() {
             commands.push(Command::Replan);
         }
@@ -111,22 +126,36 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     ui.heading("Parameters");
     egui::Grid::new("params").num_columns(2).show(ui, |ui| {
         let l = ui.label("pivots N");
-        ui.add(DragValue::new(&mut p.pivots).range(3..=20_000).speed(1)).labelled_by(l.id);
+        ui.add(DragValue::new(&mut p.pivots).range(3..=20_000).speed(1))
+            .labelled_by(l.id);
         ui.end_row();
         let l = ui.label("min fingers");
-        ui.add(DragValue::new(&mut p.min_fingers).range(3..=6)).labelled_by(l.id);
+        ui.add(DragValue::new(&mut p.min_fingers).range(3..=6))
+            .labelled_by(l.id);
         ui.end_row();
         let l = ui.label("max fingers");
-        ui.add(DragValue::new(&mut p.max_fingers).range(3..=6)).labelled_by(l.id);
+        ui.add(DragValue::new(&mut p.max_fingers).range(3..=6))
+            .labelled_by(l.id);
         ui.end_row();
         let l = ui.label("finger radius");
-        ui.add(DragValue::new(&mut p.finger_radius).range(0.0..=f64::MAX).speed(0.0005).max_decimals(5)).labelled_by(l.id);
+        ui.add(
+            DragValue::new(&mut p.finger_radius)
+                .range(0.0..=f64::MAX)
+                .speed(0.0005)
+                .max_decimals(5),
+        )
+        .labelled_by(l.id);
         ui.end_row();
         let l = ui.label("solver");
         egui::ComboBox::from_id_salt("solver")
             .selected_text(p.solver.name())
             .show_ui(ui, |ui| {
-                for k in [SolverKind::Auto, SolverKind::Exact, SolverKind::Exhaustive, SolverKind::Ga] {
+                for k in [
+                    SolverKind::Auto,
+                    SolverKind::Exact,
+                    SolverKind::Exhaustive,
+                    SolverKind::Ga,
+                ] {
                     ui.selectable_value(&mut p.solver, k, k.name());
                 }
             })
@@ -152,25 +181,40 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     });
     tau_rule(ui, &mut p.tau);
     if p.solver.resolve(p.pivots) == SolverKind::Ga {
-        egui::CollapsingHeader::new("GA").default_open(true).show(ui, |ui| {
-            egui::Grid::new("ga").num_columns(2).show(ui, |ui| {
-                let l = ui.label("population");
-                ui.add(DragValue::new(&mut p.ga_population).range(4..=10_000)).labelled_by(l.id);
-                ui.end_row();
-                let l = ui.label("generations");
-                ui.add(DragValue::new(&mut p.ga_generations).range(1..=100_000)).labelled_by(l.id);
-                ui.end_row();
-                let l = ui.label("stagnation");
-                ui.add(DragValue::new(&mut p.ga_stagnation).range(1..=100_000)).labelled_by(l.id);
-                ui.end_row();
-                let l = ui.label("crossover rate");
-                ui.add(DragValue::new(&mut p.ga_crossover_rate).range(0.0..=1.0).speed(0.01)).labelled_by(l.id);
-                ui.end_row();
-                let l = ui.label("mutation rate");
-                ui.add(DragValue::new(&mut p.ga_mutation_rate).range(0.0..=1.0).speed(0.01)).labelled_by(l.id);
-                ui.end_row();
+        egui::CollapsingHeader::new("GA")
+            .default_open(true)
+            .show(ui, |ui| {
+                egui::Grid::new("ga").num_columns(2).show(ui, |ui| {
+                    let l = ui.label("population");
+                    ui.add(DragValue::new(&mut p.ga_population).range(4..=10_000))
+                        .labelled_by(l.id);
+                    ui.end_row();
+                    let l = ui.label("generations");
+                    ui.add(DragValue::new(&mut p.ga_generations).range(1..=100_000))
+                        .labelled_by(l.id);
+                    ui.end_row();
+                    let l = ui.label("stagnation");
+                    ui.add(DragValue::new(&mut p.ga_stagnation).range(1..=100_000))
+                        .labelled_by(l.id);
+                    ui.end_row();
+                    let l = ui.label("crossover rate");
+                    ui.add(
+                        DragValue::new(&mut p.ga_crossover_rate)
+                            .range(0.0..=1.0)
+                            .speed(0.01),
+                    )
+                    .labelled_by(l.id);
+                    ui.end_row();
+                    let l = ui.label("mutation rate");
+                    ui.add(
+                        DragValue::new(&mut p.ga_mutation_rate)
+                            .range(0.0..=1.0)
+                            .speed(0.01),
+                    )
+                    .labelled_by(l.id);
+                    ui.end_row();
+                });
             });
-        });
     }
     if ui.button("Defaults").clicked() {
         *p = Default::default();
@@ -190,12 +234,17 @@ fn tau_rule(ui: &mut Ui, tau: &mut TauRule) {
         }
     });
     match tau {
-        TauRule::Relative { alpha, min_fraction } => {
+        TauRule::Relative {
+            alpha,
+            min_fraction,
+        } => {
             ui.horizontal(|ui| {
                 let l = ui.label("α");
-                ui.add(DragValue::new(alpha).range(0.0..=0.99).speed(0.01)).labelled_by(l.id);
+                ui.add(DragValue::new(alpha).range(0.0..=0.99).speed(0.01))
+                    .labelled_by(l.id);
                 let l = ui.label("min fraction");
-                ui.add(DragValue::new(min_fraction).range(0.0..=1.0).speed(0.001)).labelled_by(l.id);
+                ui.add(DragValue::new(min_fraction).range(0.0..=1.0).speed(0.001))
+                    .labelled_by(l.id);
             });
         }
         TauRule::Paper { px_per_unit } => {
@@ -204,7 +253,8 @@ fn tau_rule(ui: &mut Ui, tau: &mut TauRule) {
                 let l = ui.checkbox(&mut custom, "px per unit");
                 if custom {
                     let v = px_per_unit.get_or_insert(525.0);
-                    ui.add(DragValue::new(v).range(1e-6..=1e9)).labelled_by(l.id);
+                    ui.add(DragValue::new(v).range(1e-6..=1e9))
+                        .labelled_by(l.id);
                 } else {
                     *px_per_unit = None;
                     ui.weak("(from the units)");
@@ -219,14 +269,27 @@ pub fn layers_panel(ui: &mut Ui, settings: &mut Settings) {
     ui.heading("Layers");
     let stage = settings.stage;
     for (label, from, flag) in settings.layers.table() {
-        let text = if stage >= from { label.to_string() } else { format!("{label} (from {})", from.name()) };
+        let text = if stage >= from {
+            label.to_string()
+        } else {
+            format!("{label} (from {})", from.name())
+        };
         ui.checkbox(flag, text);
     }
-    ui.checkbox(&mut settings.snap_to_boundary, "drag fingers along the boundary (Shift: off it)");
+    ui.checkbox(
+        &mut settings.snap_to_boundary,
+        "drag fingers along the boundary (Shift: off it)",
+    );
 }
 
 /// Export buttons: plan JSON, recording, canvas PNG, open in Rerun.
-pub fn export_panel(ui: &mut Ui, folder: &mut String, stem: &str, rerun: bool, commands: &mut Vec<Command>) {
+pub fn export_panel(
+    ui: &mut Ui,
+    folder: &mut String,
+    stem: &str,
+    rerun: bool,
+    commands: &mut Vec<Command>,
+) {
     ui.heading("Export");
     ui.horizontal(|ui| {
         let l = ui.label("folder");

@@ -7,7 +7,9 @@
 use caging_planner::input::Shape;
 use caging_planner::plan::{plan, PlanParams};
 use caging_planner::record::ReplayFrame;
-use caging_planner::replay::{replay, verdict_text, PerceptionError, ReplayOutcome, ReplayParams, ReplayResult};
+use caging_planner::replay::{
+    replay, verdict_text, PerceptionError, ReplayOutcome, ReplayParams, ReplayResult,
+};
 use serde::{Deserialize, Serialize};
 
 /// The replay's controls (persisted).
@@ -30,7 +32,14 @@ pub struct ReplayControls {
 
 impl Default for ReplayControls {
     fn default() -> Self {
-        Self { omega: 0.125, translation: 0.0, rotation_deg: 0.0, scale: 0.0, seed: 0, speed: 1.0 }
+        Self {
+            omega: 0.125,
+            translation: 0.0,
+            rotation_deg: 0.0,
+            scale: 0.0,
+            seed: 0,
+            speed: 1.0,
+        }
     }
 }
 
@@ -100,9 +109,17 @@ pub fn replay_params(shape: &Shape, plan_radius: f64, c: &ReplayControls) -> Rep
 pub fn run(shape: &Shape, params: &PlanParams, c: &ReplayControls) -> Result<ReplayRun, String> {
     let rp = replay_params(shape, params.finger_radius, c);
     let replanned = params.finger_radius <= 0.0;
-    let params = PlanParams { finger_radius: rp.finger_radius, ..params.clone() };
+    let params = PlanParams {
+        finger_radius: rp.finger_radius,
+        ..params.clone()
+    };
     let report = plan(shape, &params).map_err(|e| e.to_string())?;
     let result = replay(&report, &rp, &mut ()).map_err(|e| e.to_string())?;
     let verdict = verdict_text(&result, &rp);
-    Ok(ReplayRun { result, verdict, finger_radius: rp.finger_radius, replanned })
+    Ok(ReplayRun {
+        result,
+        verdict,
+        finger_radius: rp.finger_radius,
+        replanned,
+    })
 }

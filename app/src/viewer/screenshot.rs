@@ -26,7 +26,10 @@ pub struct ScreenshotRequest {
 
 /// Renders one frame of a fresh viewer (default settings) and writes it as PNG.
 pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
-    let settings = Settings { stage: req.stage, ..Settings::default() };
+    let settings = Settings {
+        stage: req.stage,
+        ..Settings::default()
+    };
     let mut app = ViewerApp::new(settings, Some(req.source.clone()));
     app.session.show_timings = req.show_timings;
     if let Some(s) = app.status.as_ref().filter(|s| s.error) {
@@ -36,7 +39,9 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
         // Without a window the replay runs here, and the picture shows its last frame.
         app.apply(Command::RunReplay, None);
         match &app.session.replay {
-            Some(Ok(run)) => app.session.replay_time = run.result.frames.last().map_or(0.0, |f| f.time),
+            Some(Ok(run)) => {
+                app.session.replay_time = run.result.frames.last().map_or(0.0, |f| f.time)
+            }
             Some(Err(e)) => anyhow::bail!("replay failed: {e}"),
             None => {}
         }
@@ -47,8 +52,13 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
         .build_eframe(|_cc| app);
     // A few frames: the first lays out panels, the next ones settle their sizes.
     harness.run_steps(4);
-    let image = harness.render().map_err(|e| anyhow::anyhow!("rendering failed: {e}"))?;
+    let image = harness
+        .render()
+        .map_err(|e| anyhow::anyhow!("rendering failed: {e}"))?;
     let mut bytes = Vec::new();
-    image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+    image.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )?;
     super::export::write_atomic(&req.path, &bytes).map_err(|e| anyhow::anyhow!(e))
 }

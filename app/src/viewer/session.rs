@@ -27,7 +27,9 @@ impl ShapeSource {
     /// (which then fails to load with a clear error).
     pub fn from_arg(arg: &Path) -> Self {
         match arg.to_str() {
-            Some(name) if !arg.exists() && builtin::by_name(name).is_some() => Self::Builtin(name.into()),
+            Some(name) if !arg.exists() && builtin::by_name(name).is_some() => {
+                Self::Builtin(name.into())
+            }
             _ => Self::File(arg.to_path_buf()),
         }
     }
@@ -35,7 +37,9 @@ impl ShapeSource {
     /// Loads the shape.
     pub fn load(&self) -> Result<Shape, String> {
         match self {
-            Self::Builtin(name) => builtin::by_name(name).ok_or_else(|| format!("no built-in shape `{name}`")),
+            Self::Builtin(name) => {
+                builtin::by_name(name).ok_or_else(|| format!("no built-in shape `{name}`"))
+            }
             Self::File(path) => load_shape(path).map_err(|e| e.to_string()),
         }
     }
@@ -44,16 +48,24 @@ impl ShapeSource {
     pub fn label(&self) -> String {
         match self {
             Self::Builtin(n) => n.clone(),
-            Self::File(p) => p.file_name().map_or_else(|| p.display().to_string(), |f| f.to_string_lossy().into_owned()),
+            Self::File(p) => p.file_name().map_or_else(
+                || p.display().to_string(),
+                |f| f.to_string_lossy().into_owned(),
+            ),
         }
     }
 }
 
 /// The shapes offered in the list: the built-ins, then `assets/shapes/*.json` when present.
 pub fn shape_list() -> Vec<ShapeSource> {
-    let mut list: Vec<ShapeSource> = builtin::NAMES.iter().map(|n| ShapeSource::Builtin((*n).into())).collect();
+    let mut list: Vec<ShapeSource> = builtin::NAMES
+        .iter()
+        .map(|n| ShapeSource::Builtin((*n).into()))
+        .collect();
     for dir in asset_dirs() {
-        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
         let mut files: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|e| e == "json" || e == "png"))
@@ -107,12 +119,24 @@ pub struct Analysis {
 }
 
 /// Plans `shape` and gathers the candidate table; `on_generation` reports GA progress.
-pub fn analyse(shape: &Shape, params: &PlanParams, on_generation: Option<Box<dyn Fn(usize) + Send>>) -> Result<Analysis, String> {
-    let mut rec = GenerationCollector { generations: Vec::new(), on_generation };
+pub fn analyse(
+    shape: &Shape,
+    params: &PlanParams,
+    on_generation: Option<Box<dyn Fn(usize) + Send>>,
+) -> Result<Analysis, String> {
+    let mut rec = GenerationCollector {
+        generations: Vec::new(),
+        on_generation,
+    };
     let report = plan_with_recorder(shape, params, &mut rec).map_err(|e| e.to_string())?;
     let candidates = candidate_table(&report);
     let walk = BoundaryWalk::new(&report.convexified.hull);
-    Ok(Analysis { report, generations: rec.generations, candidates, walk })
+    Ok(Analysis {
+        report,
+        generations: rec.generations,
+        candidates,
+        walk,
+    })
 }
 
 /// The candidate set `D_n = {F : b(F) > τ_n}` of the accepted attempt, from the planner's
@@ -120,10 +144,18 @@ pub fn analyse(shape: &Shape, params: &PlanParams, on_generation: Option<Box<dyn
 pub fn candidate_table(report: &PlanReport) -> Result<Vec<MinScatter>, String> {
     let plan = report.plan().ok_or("no cage, so no candidate set")?;
     if report.pivots.len() > CANDIDATE_PIVOT_LIMIT {
-        return Err(format!("the candidate table is enumerated up to {CANDIDATE_PIVOT_LIMIT} pivots"));
+        return Err(format!(
+            "the candidate table is enumerated up to {CANDIDATE_PIVOT_LIMIT} pivots"
+        ));
     }
     let threshold = plan.tau + MARGIN_REL_TOL * report.table.scale();
-    Ok(candidates(&report.table, plan.fingers.len(), threshold, report.params.scatter, CANDIDATE_ROWS))
+    Ok(candidates(
+        &report.table,
+        plan.fingers.len(),
+        threshold,
+        report.params.scatter,
+        CANDIDATE_ROWS,
+    ))
 }
 
 /// Whether planning is quick enough to run on the UI thread (a few ms at 48 pivots).
@@ -188,8 +220,14 @@ impl Session {
             Ok(a) => {
                 self.fingers = Fingers::of_plan(&a);
                 self.generation = a.generations.len().saturating_sub(1);
-                self.selected_finger = self.selected_finger.min(self.fingers.as_ref().map_or(0, |f| f.len().saturating_sub(1)));
-                self.selected_pivot = self.selected_pivot.min(a.report.pivots.len().saturating_sub(1));
+                self.selected_finger = self.selected_finger.min(
+                    self.fingers
+                        .as_ref()
+                        .map_or(0, |f| f.len().saturating_sub(1)),
+                );
+                self.selected_pivot = self
+                    .selected_pivot
+                    .min(a.report.pivots.len().saturating_sub(1));
                 self.candidate = None;
                 self.plan_error = None;
                 self.replay = None;

@@ -65,7 +65,11 @@ impl Layers {
             ("pivots", ViewStage::Pivots, &mut self.pivots),
             ("pivot indices", ViewStage::Pivots, &mut self.pivot_labels),
             ("hull", ViewStage::Hull, &mut self.hull),
-            ("difference body", ViewStage::Cspace, &mut self.difference_body),
+            (
+                "difference body",
+                ViewStage::Cspace,
+                &mut self.difference_body,
+            ),
             ("CC regions", ViewStage::Cspace, &mut self.cc),
             ("GA population", ViewStage::Search, &mut self.population),
             ("breaking segments", ViewStage::Plan, &mut self.segments),
@@ -186,9 +190,14 @@ mod tests {
 
     #[test]
     fn settings_round_trip_through_storage_json() {
-        let mut s = Settings { stage: ViewStage::Cspace, ..Settings::default() };
+        let mut s = Settings {
+            stage: ViewStage::Cspace,
+            ..Settings::default()
+        };
         s.params.pivots = 96;
-        s.params.tau = TauRule::Paper { px_per_unit: Some(300.0) };
+        s.params.tau = TauRule::Paper {
+            px_per_unit: Some(300.0),
+        };
         s.layers.normals = false;
         let text = serde_json::to_string(&s).unwrap();
         assert_eq!(serde_json::from_str::<Settings>(&text).unwrap(), s);

@@ -102,10 +102,20 @@ impl Fingers {
             .iter()
             .map(|&i| {
                 let p = &a.report.pivots.list[i];
-                Finger { position: p.position, normal: p.normal, arc: a.walk.project(p.contact), pivot: Some(i), on_boundary: true }
+                Finger {
+                    position: p.position,
+                    normal: p.normal,
+                    arc: a.walk.project(p.contact),
+                    pivot: Some(i),
+                    on_boundary: true,
+                }
             })
             .collect();
-        let mut f = Self { list, geometry: empty_geometry(), source };
+        let mut f = Self {
+            list,
+            geometry: empty_geometry(),
+            source,
+        };
         f.sort_ccw(0);
         f.update(a);
         f
@@ -152,7 +162,13 @@ impl Fingers {
         let pos: Vec<Vec2> = self.list.iter().map(|f| f.position).collect();
         let nor: Vec<Vec2> = self.list.iter().map(|f| f.normal).collect();
         let r = a.report.pivots.finger_radius;
-        self.geometry = PlanGeometry::new(&a.report.difference_body, &pos, &nor, r, a.report.params.scatter);
+        self.geometry = PlanGeometry::new(
+            &a.report.difference_body,
+            &pos,
+            &nor,
+            r,
+            a.report.params.scatter,
+        );
     }
 
     /// The verdict of the current configuration.
@@ -168,7 +184,10 @@ impl Fingers {
         if slack <= 0.0 {
             Verdict::Separated { pair, slack }
         } else {
-            Verdict::Caged { margin: e.margin.unwrap_or(slack), pair }
+            Verdict::Caged {
+                margin: e.margin.unwrap_or(slack),
+                pair,
+            }
         }
     }
 }
@@ -177,14 +196,26 @@ impl Fingers {
 /// boundary (`snap`) its centre is the contact offset by the radius; off it (`!snap`) it stays
 /// at `world` with the nearest point's normal, unless `world` is inside the object (grown by
 /// the radius), where it cannot be.
-pub fn drag_position(walk: &BoundaryWalk, hull: &RoundedConvex, finger_radius: f64, world: Vec2, snap: bool) -> Finger {
+pub fn drag_position(
+    walk: &BoundaryWalk,
+    hull: &RoundedConvex,
+    finger_radius: f64,
+    world: Vec2,
+    snap: bool,
+) -> Finger {
     let s = walk.project(world);
     let (contact, normal, _) = walk.at(s);
     let on = contact + normal * finger_radius;
     let inside = hull.depth(world) + finger_radius >= 0.0;
     let on_boundary = snap || inside;
     let position = if on_boundary { on } else { world };
-    Finger { position, normal, arc: s, pivot: None, on_boundary }
+    Finger {
+        position,
+        normal,
+        arc: s,
+        pivot: None,
+        on_boundary,
+    }
 }
 
 fn empty_geometry() -> PlanGeometry {

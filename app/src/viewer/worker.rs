@@ -44,7 +44,14 @@ impl<T: Send + 'static> Job<T> {
             }
             ctx2.request_repaint();
         });
-        Self { label: label.into(), total, rx, done, cancelled, started: Instant::now() }
+        Self {
+            label: label.into(),
+            total,
+            rx,
+            done,
+            cancelled,
+            started: Instant::now(),
+        }
     }
 
     /// The result, once finished.
@@ -59,7 +66,8 @@ impl<T: Send + 'static> Job<T> {
 
     /// Progress in `[0, 1]`, or `None` when the total is unknown.
     pub fn fraction(&self) -> Option<f32> {
-        (self.total > 0).then(|| (self.done.load(Ordering::Relaxed) as f32 / self.total as f32).min(1.0))
+        (self.total > 0)
+            .then(|| (self.done.load(Ordering::Relaxed) as f32 / self.total as f32).min(1.0))
     }
 
     /// Ticks so far.

@@ -32,7 +32,9 @@ pub enum Problem {
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Problem::NonFinite { index } => write!(f, "point {index} has a NaN or infinite coordinate"),
+            Problem::NonFinite { index } => {
+                write!(f, "point {index} has a NaN or infinite coordinate")
+            }
             Problem::TooFewPoints { found } => {
                 write!(f, "fewer than 3 distinct points (found {found})")
             }

@@ -48,7 +48,8 @@ pub(super) fn parse_shape_json(path: &Path, text: &str) -> Result<Shape, InputEr
             .get("radius")
             .and_then(Value::as_f64)
             .ok_or_else(|| format("`circle` needs a numeric `radius`".into()))?;
-        let mut shape = Shape::circle(&name, &units, center, radius).map_err(|e| rename(e, path))?;
+        let mut shape =
+            Shape::circle(&name, &units, center, radius).map_err(|e| rename(e, path))?;
         shape.name = name;
         return Ok(shape);
     }
@@ -126,7 +127,10 @@ fn rename(e: InputError, path: &Path) -> InputError {
 fn point(v: &Value) -> Result<Vec2, String> {
     let a = v.as_array().ok_or("a point must be an [x, y] array")?;
     if a.len() != 2 {
-        return Err(format!("a point must have 2 coordinates, found {}", a.len()));
+        return Err(format!(
+            "a point must have 2 coordinates, found {}",
+            a.len()
+        ));
     }
     // JSON has no NaN; a null or string coordinate is a format error, not a NaN.
     Ok(Vec2::new(coordinate(&a[0])?, coordinate(&a[1])?))
@@ -134,7 +138,9 @@ fn point(v: &Value) -> Result<Vec2, String> {
 
 fn coordinate(v: &Value) -> Result<f64, String> {
     match v {
-        Value::Number(n) => n.as_f64().ok_or_else(|| "coordinates must be numbers".into()),
+        Value::Number(n) => n
+            .as_f64()
+            .ok_or_else(|| "coordinates must be numbers".into()),
         Value::String(s) if s == "NaN" => Ok(f64::NAN),
         Value::String(s) if s == "Infinity" => Ok(f64::INFINITY),
         Value::String(s) if s == "-Infinity" => Ok(f64::NEG_INFINITY),
@@ -181,7 +187,9 @@ fn quote_nonfinite_tokens(text: &str) -> String {
 }
 
 fn ring(v: &Value) -> Result<Vec<Vec2>, String> {
-    let a = v.as_array().ok_or("a ring must be an array of [x, y] points")?;
+    let a = v
+        .as_array()
+        .ok_or("a ring must be an array of [x, y] points")?;
     a.iter()
         .enumerate()
         .map(|(i, p)| point(p).map_err(|m| format!("point {i}: {m}")))
@@ -195,18 +203,27 @@ mod tests {
     #[test]
     fn reads_the_three_formats() {
         let p = Path::new("t.json");
-        let s = parse_shape_json(p, r#"{"name":"sq","units":"m","outer":[[0,0],[0,1],[1,1],[1,0]]}"#).unwrap();
+        let s = parse_shape_json(
+            p,
+            r#"{"name":"sq","units":"m","outer":[[0,0],[0,1],[1,1],[1,0]]}"#,
+        )
+        .unwrap();
         assert_eq!(s.name, "sq");
         assert!(s.area() > 0.0);
         let c = parse_shape_json(p, r#"{"circle":{"center":[1,2],"radius":3}}"#).unwrap();
         assert!(matches!(c.outline, Outline::Circle { radius, .. } if radius == 3.0));
-        let d = parse_shape_json(p, r#"{"points":[{"x":0,"y":0},{"x":1,"y":0},{"x":0,"y":1}]}"#).unwrap();
+        let d = parse_shape_json(
+            p,
+            r#"{"points":[{"x":0,"y":0},{"x":1,"y":0},{"x":0,"y":1}]}"#,
+        )
+        .unwrap();
         assert_eq!(d.name, "t");
     }
 
     #[test]
     fn python_nan_is_a_non_finite_point() {
-        let e = parse_shape_json(Path::new("nan.json"), r#"{"outer":[[0,0],[NaN,1],[1,1]]}"#).unwrap_err();
+        let e = parse_shape_json(Path::new("nan.json"), r#"{"outer":[[0,0],[NaN,1],[1,1]]}"#)
+            .unwrap_err();
         assert!(e.to_string().contains("point 1 has a NaN"), "{e}");
     }
 

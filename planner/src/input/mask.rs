@@ -52,32 +52,66 @@ impl Mask {
 
 /// Decodes a PNG (any colour type; non-zero luminance or alpha-weighted value = object) and
 /// outlines its largest component.
-pub fn shape_from_mask_png(path: &Path, bytes: &[u8], params: &MaskParams) -> Result<Shape, InputError> {
-    let reader = image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
-    let (w, h) = reader
-        .into_dimensions()
-        .map_err(|e| InputError::Image { path: path.to_path_buf(), message: e.to_string() })?;
+pub fn shape_from_mask_png(
+    path: &Path,
+    bytes: &[u8],
+    params: &MaskParams,
+) -> Result<Shape, InputError> {
+    let reader =
+        image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
+    let (w, h) = reader.into_dimensions().map_err(|e| InputError::Image {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     if (w as u64) * (h as u64) > params.max_pixels {
-        return Err(InputError::ImageTooLarge { path: path.to_path_buf(), width: w, height: h, limit: params.max_pixels });
+        return Err(InputError::ImageTooLarge {
+            path: path.to_path_buf(),
+            width: w,
+            height: h,
+            limit: params.max_pixels,
+        });
     }
-    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
-        .map_err(|e| InputError::Image { path: path.to_path_buf(), message: e.to_string() })?;
+    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).map_err(|e| {
+        InputError::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    })?;
     let luma = img.to_luma_alpha16();
     let mask = Mask {
         width: w as usize,
         height: h as usize,
         pixels: luma.pixels().map(|p| p.0[0] > 0 && p.0[1] > 0).collect(),
     };
-    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("mask").to_string();
+    let name = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("mask")
+        .to_string();
     shape_from_mask(path, &name, &mask, params)
 }
 
 /// Outlines the largest component of `mask` as a traced polygon shape (units `px`).
-pub fn shape_from_mask(path: &Path, name: &str, mask: &Mask, params: &MaskParams) -> Result<Shape, InputError> {
-    let empty = |message: String| InputError::EmptyMask { path: path.to_path_buf(), message };
+pub fn shape_from_mask(
+    path: &Path,
+    name: &str,
+    mask: &Mask,
+    params: &MaskParams,
+) -> Result<Shape, InputError> {
+    let empty = |message: String| InputError::EmptyMask {
+        path: path.to_path_buf(),
+        message,
+    };
     let (labels, sizes) = label_components(mask);
-    let Some((best, &size)) = sizes.iter().enumerate().max_by_key(|&(i, s)| (*s, std::cmp::Reverse(i))) else {
-        return Err(empty(format!("no object pixel in the {}×{} image", mask.width, mask.height)));
+    let Some((best, &size)) = sizes
+        .iter()
+        .enumerate()
+        .max_by_key(|&(i, s)| (*s, std::cmp::Reverse(i)))
+    else {
+        return Err(empty(format!(
+            "no object pixel in the {}×{} image",
+            mask.width, mask.height
+        )));
     };
     if size < params.min_component_pixels {
         return Err(empty(format!(
@@ -90,7 +124,11 @@ pub fn shape_from_mask(path: &Path, name: &str, mask: &Mask, params: &MaskParams
     Ok(Shape {
         name: name.to_string(),
         units: "px".into(),
-        outline: Outline::Polygon { outer, holes: Vec::new(), traced: true },
+        outline: Outline::Polygon {
+            outer,
+            holes: Vec::new(),
+            traced: true,
+        },
     })
 }
 
@@ -117,10 +155,18 @@ fn label_components(mask: &Mask) -> (Vec<u32>, Vec<usize>) {
                     stack.push(j);
                 }
             };
-            if c > 0 { visit(i - 1); }
-            if c + 1 < w { visit(i + 1); }
-            if r > 0 { visit(i - w); }
-            if r + 1 < h { visit(i + w); }
+            if c > 0 {
+                visit(i - 1);
+            }
+            if c + 1 < w {
+                visit(i + 1);
+            }
+            if r > 0 {
+                visit(i - w);
+            }
+            if r + 1 < h {
+                visit(i + w);
+            }
         }
         sizes.push(size);
     }
@@ -134,7 +180,10 @@ fn trace_outer_contour(mask: &Mask, labels: &[u32], label: u32) -> Vec<Vec2> {
     let inside = |c: i64, r: i64| {
         c >= 0 && r >= 0 && c < w && r < mask.height as i64 && labels[(r * w + c) as usize] == label
     };
-    let first = labels.iter().position(|&l| l == label).expect("component exists") as i64;
+    let first = labels
+        .iter()
+        .position(|&l| l == label)
+        .expect("component exists") as i64;
     let start = (first % w, first / w);
     let start_dir = (1i64, 0i64);
     let (mut v, mut d) = (start, start_dir);
@@ -168,7 +217,10 @@ mod tests {
         Mask {
             width: rows[0].len(),
             height: rows.len(),
-            pixels: rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(),
+            pixels: rows
+                .iter()
+                .flat_map(|r| r.chars().map(|c| c == '#'))
+                .collect(),
         }
     }
 
@@ -176,22 +228,27 @@ mod tests {
     fn a_rectangle_traces_to_its_pixel_outline() {
         let m = mask_from(&["......", ".####.", ".####.", "......"]);
         let s = shape_from_mask(Path::new("m.png"), "m", &m, &MaskParams::default()).unwrap();
-        let Outline::Polygon { outer, .. } = &s.outline else { panic!() };
-        assert_eq!(outer.len(), 12, "perimeter of a 4×2 block is 12 pixel edges");
+        let Outline::Polygon { outer, .. } = &s.outline else {
+            panic!()
+        };
+        assert_eq!(
+            outer.len(),
+            12,
+            "perimeter of a 4×2 block is 12 pixel edges"
+        );
         assert_eq!(s.area(), 8.0);
         assert_eq!(crate::kernel::closed_length(outer), 12.0);
     }
 
     #[test]
     fn the_largest_component_wins_and_holes_are_ignored() {
-        let m = mask_from(&[
-            "#.......",
-            "..#####.",
-            "..#...#.",
-            "..#####.",
-        ]);
+        let m = mask_from(&["#.......", "..#####.", "..#...#.", "..#####."]);
         let s = shape_from_mask(Path::new("m.png"), "m", &m, &MaskParams::default()).unwrap();
-        assert_eq!(s.area(), 15.0, "outer contour of the 5×3 ring encloses its hole");
+        assert_eq!(
+            s.area(),
+            15.0,
+            "outer contour of the 5×3 ring encloses its hole"
+        );
     }
 
     #[test]

@@ -171,7 +171,12 @@ pub mod builtin {
     /// The paper's 0.1 m square.
     pub fn rectangle() -> Shape {
         let v = |x, y| Vec2::new(x, y);
-        let pts = vec![v(0.05, 0.05), v(0.05, -0.05), v(-0.05, -0.05), v(-0.05, 0.05)];
+        let pts = vec![
+            v(0.05, 0.05),
+            v(0.05, -0.05),
+            v(-0.05, -0.05),
+            v(-0.05, 0.05),
+        ];
         Shape::polygon("rectangle", "m", pts).expect("built-in rectangle is valid")
     }
 

@@ -21,7 +21,10 @@ pub fn validate_ring(path: &Path, points: &[Vec2]) -> Result<Vec<Vec2>, InputErr
     }
     let ring = dedup_ring(points);
     if ring.len() < 3 {
-        return Err(invalid(path, vec![Problem::TooFewPoints { found: ring.len() }]));
+        return Err(invalid(
+            path,
+            vec![Problem::TooFewPoints { found: ring.len() }],
+        ));
     }
     let area = signed_area(&ring);
     let scale = bbox_diagonal(&ring);
@@ -34,7 +37,11 @@ pub fn validate_ring(path: &Path, points: &[Vec2]) -> Result<Vec<Vec2>, InputErr
     if !problems.is_empty() {
         return Err(invalid(path, problems));
     }
-    Ok(if area < 0.0 { reversed_keep_first(ring) } else { ring })
+    Ok(if area < 0.0 {
+        reversed_keep_first(ring)
+    } else {
+        ring
+    })
 }
 
 fn invalid(path: &Path, problems: Vec<Problem>) -> InputError {
@@ -147,7 +154,8 @@ mod tests {
 
     #[test]
     fn every_problem_is_reported() {
-        let err = validate_ring(Path::new("t"), &[v(0., f64::NAN), v(f64::INFINITY, 0.)]).unwrap_err();
+        let err =
+            validate_ring(Path::new("t"), &[v(0., f64::NAN), v(f64::INFINITY, 0.)]).unwrap_err();
         match err {
             InputError::Invalid { problems, .. } => assert_eq!(problems.len(), 2),
             other => panic!("{other}"),

@@ -3,8 +3,8 @@
 
 use super::layout;
 use rerun::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial2DView, TextDocumentView, TextLogView, TimePanel, TimeSeriesView,
-    Vertical,
+    Blueprint, ContainerLike, Horizontal, Spatial2DView, TextDocumentView, TextLogView, TimePanel,
+    TimeSeriesView, Vertical,
 };
 
 /// The layout a recording opens in (sent as the application's default blueprint, so a layout
@@ -21,12 +21,16 @@ pub fn default_blueprint() -> Blueprint {
         "+ /sim/fingers",
     ]);
     let search = TimeSeriesView::new("search").with_origin("/search");
-    let summary = TextDocumentView::new("plan summary").with_origin(format!("/{}", layout::PLAN_SUMMARY));
+    let summary =
+        TextDocumentView::new("plan summary").with_origin(format!("/{}", layout::PLAN_SUMMARY));
     let log = TextLogView::new("log").with_origin("/").with_contents([
         format!("+ /{}", layout::PIPELINE_LOG),
         format!("+ /{}", layout::SIM_VERDICT),
     ]);
-    let right = Vertical::new([ContainerLike::from(search), summary.into(), log.into()]).with_row_shares([0.4, 0.35, 0.25]);
-    Blueprint::new(Horizontal::new([ContainerLike::from(scene), right.into()]).with_column_shares([0.6, 0.4]))
-        .with_time_panel(TimePanel::new().with_timeline(layout::STAGE))
+    let right = Vertical::new([ContainerLike::from(search), summary.into(), log.into()])
+        .with_row_shares([0.4, 0.35, 0.25]);
+    Blueprint::new(
+        Horizontal::new([ContainerLike::from(scene), right.into()]).with_column_shares([0.6, 0.4]),
+    )
+    .with_time_panel(TimePanel::new().with_timeline(layout::STAGE))
 }

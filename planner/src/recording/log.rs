@@ -2,7 +2,9 @@
 //! into the archetypes of [`super::layout`] and sends them on the right timeline.
 
 use super::layout::{self as L, cc_entity};
-use super::palette::{finger_color, BOUNDARY_COLOR, DIFFERENCE_BODY_COLOR, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR};
+use super::palette::{
+    finger_color, BOUNDARY_COLOR, DIFFERENCE_BODY_COLOR, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR,
+};
 use crate::boundary::BoundaryCloud;
 use crate::etplanning::Attempt;
 use crate::hull::RoundedConvex;
@@ -14,8 +16,8 @@ use crate::record::{ReplayFrame, Stage};
 use crate::search::ga::GenerationReport;
 use rerun::components::{Radius, TextLogLevel};
 use rerun::{
-    Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars, SerializedComponentColumn, TextDocument,
-    TextLog, TimeColumn,
+    Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars,
+    SerializedComponentColumn, TextDocument, TextLog, TimeColumn,
 };
 
 /// Relative chord error of sampled rounded outlines (the JSON report's `hull` uses the same).
@@ -89,7 +91,11 @@ fn finger_radius(r: f64) -> Radius {
 
 /// `−∞` (no genome with closure) is logged as NaN: a gap in the plot.
 fn finite_or_nan(x: f64) -> f64 {
-    if x.is_finite() { x } else { f64::NAN }
+    if x.is_finite() {
+        x
+    } else {
+        f64::NAN
+    }
 }
 
 fn fmt_opt(x: Option<f64>) -> String {
@@ -143,7 +149,8 @@ impl Logger {
             }
             When::Sim(t) | When::StageSim(_, t) => {
                 if !(t.is_finite() && t >= 0.0) {
-                    self.error.get_or_insert(format!("{entity}: sim time {t} is not a duration"));
+                    self.error
+                        .get_or_insert(format!("{entity}: sim time {t} is not a duration"));
                     return;
                 }
                 s.reset_time();
@@ -160,7 +167,11 @@ impl Logger {
     }
 
     fn text(&mut self, stage: Stage, level: &str, text: String) {
-        self.emit(L::PIPELINE_LOG, When::Stage(stage), &TextLog::new(text).with_level(TextLogLevel::from(level)));
+        self.emit(
+            L::PIPELINE_LOG,
+            When::Stage(stage),
+            &TextLog::new(text).with_level(TextLogLevel::from(level)),
+        );
     }
 
     pub(crate) fn boundary(&mut self, shape: &Shape, cloud: &BoundaryCloud) {
@@ -169,20 +180,31 @@ impl Logger {
             Outline::Polygon { outer, .. } => outer.clone(),
             Outline::Circle { .. } => shape.outer_polygon(cloud.len().max(3)),
         };
-        let strips: Vec<Vec<[f32; 2]>> = std::iter::once(&outer).chain(shape.holes()).map(|r| closed(r)).collect();
-        self.emit(L::SHAPE_OUTLINE, When::Static, &LineStrips2D::new(strips).with_colors([OUTLINE_COLOR]));
+        let strips: Vec<Vec<[f32; 2]>> = std::iter::once(&outer)
+            .chain(shape.holes())
+            .map(|r| closed(r))
+            .collect();
+        self.emit(
+            L::SHAPE_OUTLINE,
+            When::Static,
+            &LineStrips2D::new(strips).with_colors([OUTLINE_COLOR]),
+        );
         let points: Vec<[f32; 2]> = cloud.points.iter().map(xy).collect();
         self.emit(
             L::SHAPE_BOUNDARY,
             When::Static,
-            &Points2D::new(points.clone()).with_colors([BOUNDARY_COLOR]).with_radii([Radius::new_ui_points(BOUNDARY_UI_RADIUS)]),
+            &Points2D::new(points.clone())
+                .with_colors([BOUNDARY_COLOR])
+                .with_radii([Radius::new_ui_points(BOUNDARY_UI_RADIUS)]),
         );
         let len = NORMAL_LENGTH_REL * bbox_diagonal(&cloud.points);
         let vectors: Vec<[f32; 2]> = cloud.normals.iter().map(|n| xy(&(n * len))).collect();
         self.emit(
             L::SHAPE_NORMALS,
             When::Static,
-            &Arrows2D::from_vectors(vectors).with_origins(points).with_colors([BOUNDARY_COLOR]),
+            &Arrows2D::from_vectors(vectors)
+                .with_origins(points)
+                .with_colors([BOUNDARY_COLOR]),
         );
         self.text(
             Stage::Boundary,
@@ -200,7 +222,11 @@ impl Logger {
 
     pub(crate) fn convexify(&mut self, c: &Convexified) {
         let hull = sampled(&c.hull);
-        self.emit(L::SHAPE_HULL, When::Static, &LineStrips2D::new([closed(&hull)]).with_colors([HULL_COLOR]));
+        self.emit(
+            L::SHAPE_HULL,
+            When::Static,
+            &LineStrips2D::new([closed(&hull)]).with_colors([HULL_COLOR]),
+        );
         self.text(
             Stage::Convexify,
             TextLogLevel::INFO,
@@ -228,12 +254,22 @@ impl Logger {
         self.text(
             Stage::Pivots,
             TextLogLevel::INFO,
-            format!("pivots: {} at step {:.6} {}, finger radius {}", p.len(), p.step, self.units, p.finger_radius),
+            format!(
+                "pivots: {} at step {:.6} {}, finger radius {}",
+                p.len(),
+                p.step,
+                self.units,
+                p.finger_radius
+            ),
         );
     }
 
     pub(crate) fn cspace(&mut self, d: &RoundedConvex) {
-        self.emit(L::DIFFERENCE_BODY, When::Static, &LineStrips2D::new([closed(&sampled(d))]).with_colors([DIFFERENCE_BODY_COLOR]));
+        self.emit(
+            L::DIFFERENCE_BODY,
+            When::Static,
+            &LineStrips2D::new([closed(&sampled(d))]).with_colors([DIFFERENCE_BODY_COLOR]),
+        );
         self.text(
             Stage::Cspace,
             TextLogLevel::INFO,
@@ -289,7 +325,10 @@ impl Logger {
         }
         let rows = p.index.len();
         let population = || -> rerun::RecordingStreamResult<Vec<SerializedComponentColumn>> {
-            let points = Points2D::update_fields().with_positions(p.positions).with_colors(p.colors).columns(p.lengths)?;
+            let points = Points2D::update_fields()
+                .with_positions(p.positions)
+                .with_colors(p.colors)
+                .columns(p.lengths)?;
             let radii = Points2D::update_fields()
                 .with_radii(vec![Radius::new_ui_points(PIVOT_UI_RADIUS); rows])
                 .columns_of_unit_batches()?;
@@ -319,50 +358,105 @@ impl Logger {
         let when = When::Stage(Stage::Plan);
         let n = g.fingers.len();
         for (k, region) in g.cc.iter().enumerate() {
-            let strips: Vec<Vec<[f32; 2]>> = if region.len() >= 2 { vec![closed(region)] } else { Vec::new() };
-            self.emit(&cc_entity(k), when, &LineStrips2D::new(strips).with_colors([finger_color(k)]));
+            let strips: Vec<Vec<[f32; 2]>> = if region.len() >= 2 {
+                vec![closed(region)]
+            } else {
+                Vec::new()
+            };
+            self.emit(
+                &cc_entity(k),
+                when,
+                &LineStrips2D::new(strips).with_colors([finger_color(k)]),
+            );
         }
-        let segments: Vec<Vec<[f32; 2]>> = g.segments.iter().map(|(a, b)| vec![xy(a), xy(b)]).collect();
-        let labels: Vec<String> = g.evaluation.finger_margins.iter().enumerate().map(|(k, m)| format!("a_{k} = {m:.4}")).collect();
+        let segments: Vec<Vec<[f32; 2]>> =
+            g.segments.iter().map(|(a, b)| vec![xy(a), xy(b)]).collect();
+        let labels: Vec<String> = g
+            .evaluation
+            .finger_margins
+            .iter()
+            .enumerate()
+            .map(|(k, m)| format!("a_{k} = {m:.4}"))
+            .collect();
         let colors: Vec<[u8; 4]> = (0..n).map(finger_color).collect();
-        self.emit(L::MARGIN_SEGMENTS, when, &LineStrips2D::new(segments).with_colors(colors.clone()).with_labels(labels));
+        self.emit(
+            L::MARGIN_SEGMENTS,
+            when,
+            &LineStrips2D::new(segments)
+                .with_colors(colors.clone())
+                .with_labels(labels),
+        );
         let fingers: Vec<[f32; 2]> = g.fingers.iter().map(xy).collect();
         let names: Vec<String> = (0..n).map(|k| k.to_string()).collect();
         self.emit(
             L::PLAN_FINGERS,
             when,
-            &Points2D::new(fingers).with_radii([finger_radius(g.finger_radius)]).with_colors(colors).with_labels(names),
+            &Points2D::new(fingers)
+                .with_radii([finger_radius(g.finger_radius)])
+                .with_colors(colors)
+                .with_labels(names),
         );
         self.emit(L::PLAN_SUMMARY, when, &TextDocument::from_markdown(summary));
         self.text(
             Stage::Plan,
             TextLogLevel::INFO,
-            format!("plan: {n} fingers, margin b = {} {}, scatter {:.6}", fmt_opt(g.evaluation.margin), self.units, g.evaluation.scatter),
+            format!(
+                "plan: {n} fingers, margin b = {} {}, scatter {:.6}",
+                fmt_opt(g.evaluation.margin),
+                self.units,
+                g.evaluation.scatter
+            ),
         );
     }
 
     pub(crate) fn no_cage(&mut self, summary: &str) {
-        self.emit(L::PLAN_SUMMARY, When::Stage(Stage::Plan), &TextDocument::from_markdown(summary));
-        self.text(Stage::Plan, TextLogLevel::WARN, "plan: no cage found".into());
+        self.emit(
+            L::PLAN_SUMMARY,
+            When::Stage(Stage::Plan),
+            &TextDocument::from_markdown(summary),
+        );
+        self.text(
+            Stage::Plan,
+            TextLogLevel::WARN,
+            "plan: no cage found".into(),
+        );
     }
 
     pub(crate) fn replay_frame(&mut self, f: &ReplayFrame) {
         let when = When::Sim(f.time);
-        self.emit(L::SIM_OBJECT, when, &LineStrips2D::new([closed(&f.object)]).with_colors([OUTLINE_COLOR]));
+        self.emit(
+            L::SIM_OBJECT,
+            when,
+            &LineStrips2D::new([closed(&f.object)]).with_colors([OUTLINE_COLOR]),
+        );
         let fingers: Vec<[f32; 2]> = f.fingers.iter().map(xy).collect();
         let colors: Vec<[u8; 4]> = (0..f.fingers.len()).map(finger_color).collect();
-        self.emit(L::SIM_FINGERS, when, &Points2D::new(fingers).with_radii([finger_radius(f.finger_radius)]).with_colors(colors));
+        self.emit(
+            L::SIM_FINGERS,
+            when,
+            &Points2D::new(fingers)
+                .with_radii([finger_radius(f.finger_radius)])
+                .with_colors(colors),
+        );
         self.last_sim_time = Some(self.last_sim_time.map_or(f.time, |t| t.max(f.time)));
     }
 
     pub(crate) fn replay_verdict(&mut self, verdict: &str) {
         let when = When::StageSim(Stage::Replay, self.last_sim_time.unwrap_or(0.0));
-        self.emit(L::SIM_VERDICT, when, &TextLog::new(verdict).with_level(TextLogLevel::from(TextLogLevel::INFO)));
+        self.emit(
+            L::SIM_VERDICT,
+            when,
+            &TextLog::new(verdict).with_level(TextLogLevel::from(TextLogLevel::INFO)),
+        );
     }
 }
 
 fn bbox_diagonal(points: &[Vec2]) -> f64 {
-    let Some(first) = points.first() else { return 0.0 };
-    let (lo, hi) = points.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let Some(first) = points.first() else {
+        return 0.0;
+    };
+    let (lo, hi) = points
+        .iter()
+        .fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     (hi - lo).norm()
 }

@@ -81,9 +81,15 @@ static TEMP_COUNTER: AtomicUsize = AtomicUsize::new(0);
 
 /// The temporary name next to `path`: `.<file name>.<pid>-<n>.rrd.tmp`.
 fn temp_path(path: &Path) -> Result<PathBuf, RecordingError> {
-    let name = path.file_name().ok_or_else(|| RecordingError::BadPath(path.to_path_buf()))?;
+    let name = path
+        .file_name()
+        .ok_or_else(|| RecordingError::BadPath(path.to_path_buf()))?;
     let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let temp = format!(".{}.{}-{n}.rrd.tmp", name.to_string_lossy(), std::process::id());
+    let temp = format!(
+        ".{}.{}-{n}.rrd.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    );
     Ok(path.with_file_name(temp))
 }
 
@@ -95,12 +101,20 @@ impl RrdRecorder {
             return Err(RecordingError::BadPath(path.to_path_buf()));
         }
         let temp = temp_path(path)?;
-        let file = std::fs::File::create(&temp).map_err(|source| RecordingError::Create { path: path.to_path_buf(), source })?;
-        let write_err = |message: String| RecordingError::Write { path: path.to_path_buf(), message };
-        let opened = SinkState::new(file).map_err(|e| write_err(e.to_string())).and_then(|sink| {
-            let stream = open_stream(app_id, &sink).map_err(write_err)?;
-            Ok((sink, stream))
-        });
+        let file = std::fs::File::create(&temp).map_err(|source| RecordingError::Create {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let write_err = |message: String| RecordingError::Write {
+            path: path.to_path_buf(),
+            message,
+        };
+        let opened = SinkState::new(file)
+            .map_err(|e| write_err(e.to_string()))
+            .and_then(|sink| {
+                let stream = open_stream(app_id, &sink).map_err(write_err)?;
+                Ok((sink, stream))
+            });
         match opened {
             Ok((sink, stream)) => Ok(Self {
                 logger: log::Logger::new(stream),
@@ -138,14 +152,20 @@ impl RrdRecorder {
     }
 
     fn finish_inner(&mut self) -> Result<(), RecordingError> {
-        let write_err = |message: String| RecordingError::Write { path: self.path.clone(), message };
+        let write_err = |message: String| RecordingError::Write {
+            path: self.path.clone(),
+            message,
+        };
         if let Some(e) = self.logger.error() {
             return Err(write_err(e));
         }
         self.logger.flush().map_err(write_err)?;
         self.logger.close();
         self.sink.finish().map_err(write_err)?;
-        std::fs::rename(&self.temp, &self.path).map_err(|source| RecordingError::Rename { path: self.path.clone(), source })
+        std::fs::rename(&self.temp, &self.path).map_err(|source| RecordingError::Rename {
+            path: self.path.clone(),
+            source,
+        })
     }
 
     /// Stops the stream and removes the temporary file.
@@ -160,7 +180,8 @@ impl RrdRecorder {
 fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, String> {
     // `into_args` + `RecordingStream::new` is what the builder's own sinks do, minus the
     // `RERUN=off` check: a recording asked for with `--save` is always written.
-    let app = rerun::ApplicationId::try_new(app_id).map_err(|e| format!("application id {app_id:?}: {e}"))?;
+    let app = rerun::ApplicationId::try_new(app_id)
+        .map_err(|e| format!("application id {app_id:?}: {e}"))?;
     let mut builder = RecordingStreamBuilder::new(app);
     // Rerun 0.36.3 builds blueprint messages through an internal stream that obeys `RERUN=off`
     // and panics when it is disabled; without Rerun enabled the recording has no blueprint.
@@ -168,8 +189,14 @@ fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, S
         builder = builder.with_default_blueprint(blueprint::default_blueprint());
     }
     let (_enabled, store_info, properties, batcher, hooks, blueprint) = builder.into_args();
-    let stream = RecordingStream::new(store_info, properties, batcher, hooks, Box::new(EncoderSink(sink.clone())))
-        .map_err(|e| e.to_string())?;
+    let stream = RecordingStream::new(
+        store_info,
+        properties,
+        batcher,
+        hooks,
+        Box::new(EncoderSink(sink.clone())),
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(b) = blueprint {
         b.send(&stream).map_err(|e| e.to_string())?;
     }

@@ -5,12 +5,12 @@
 /// Colours of fingers 0, 1, …, 5 (RGBA, opaque), distinct for the planner's largest finger
 /// count ([`crate::plan::MAX_FINGERS`]); larger indices cycle.
 pub const FINGER_PALETTE: [[u8; 4]; 6] = [
-    [230, 25, 75, 255],   // red
-    [60, 180, 75, 255],   // green
-    [0, 130, 200, 255],   // blue
-    [245, 130, 48, 255],  // orange
-    [145, 30, 180, 255],  // purple
-    [70, 200, 200, 255],  // cyan
+    [230, 25, 75, 255],  // red
+    [60, 180, 75, 255],  // green
+    [0, 130, 200, 255],  // blue
+    [245, 130, 48, 255], // orange
+    [145, 30, 180, 255], // purple
+    [70, 200, 200, 255], // cyan
 ];
 
 /// The colour of finger `k` (RGBA): the same in every recording entity and in the viewer.
@@ -43,7 +43,11 @@ mod tests {
     fn palette_is_distinct_up_to_max_fingers() {
         for a in 0..crate::plan::MAX_FINGERS {
             for b in 0..a {
-                assert_ne!(finger_color(a), finger_color(b), "fingers {a} and {b} share a colour");
+                assert_ne!(
+                    finger_color(a),
+                    finger_color(b),
+                    "fingers {a} and {b} share a colour"
+                );
             }
         }
     }

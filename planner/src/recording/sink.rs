@@ -22,9 +22,15 @@ pub(crate) struct SinkState {
 impl SinkState {
     /// A state writing an `.rrd` stream (header now) to `file`.
     pub(crate) fn new(file: File) -> Result<Arc<Self>, EncodeError> {
-        let encoder =
-            Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, BufWriter::new(file))?;
-        Ok(Arc::new(Self { encoder: Mutex::new(Some(encoder)), error: Mutex::new(None) }))
+        let encoder = Encoder::new_eager(
+            CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            BufWriter::new(file),
+        )?;
+        Ok(Arc::new(Self {
+            encoder: Mutex::new(Some(encoder)),
+            error: Mutex::new(None),
+        }))
     }
 
     fn record_error(&self, message: String) {
@@ -41,7 +47,9 @@ impl SinkState {
         if let Some(e) = self.error() {
             return Err(e);
         }
-        let mut encoder = lock(&self.encoder).take().ok_or("the recording was already closed")?;
+        let mut encoder = lock(&self.encoder)
+            .take()
+            .ok_or("the recording was already closed")?;
         encoder.finish().map_err(|e| e.to_string())?;
         let writer = encoder.into_inner().map_err(|e| e.to_string())?;
         let file = writer.into_inner().map_err(|e| e.error().to_string())?;

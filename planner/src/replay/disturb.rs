@@ -32,7 +32,11 @@ impl PerceptionError {
     /// The bounds used for the Table 2 experiment: 5 mm, 3°, 3 % — a depth camera at arm's
     /// length, for objects of about 0.1 m.
     pub fn table2() -> Self {
-        Self { max_translation: 0.005, max_rotation: 3f64.to_radians(), max_scale: 0.03 }
+        Self {
+            max_translation: 0.005,
+            max_rotation: 3f64.to_radians(),
+            max_scale: 0.03,
+        }
     }
 
     /// Whether every bound is zero.
@@ -51,7 +55,10 @@ impl PerceptionError {
             }
         }
         if self.max_scale >= 0.5 {
-            return Err(format!("perception error max_scale = {} must be < 0.5", self.max_scale));
+            return Err(format!(
+                "perception error max_scale = {} must be < 0.5",
+                self.max_scale
+            ));
         }
         Ok(())
     }
@@ -83,14 +90,25 @@ pub struct ProbeParams {
 
 impl Default for ProbeParams {
     fn default() -> Self {
-        Self { hold_probes: 4, contract_probes: 3, max_speed: 0.3, min_speed_fraction: 0.5, max_spin: 6.0, push_duration: 0.0 }
+        Self {
+            hold_probes: 4,
+            contract_probes: 3,
+            max_speed: 0.3,
+            min_speed_fraction: 0.5,
+            max_spin: 6.0,
+            push_duration: 0.0,
+        }
     }
 }
 
 impl ProbeParams {
     /// No probes at all.
     pub fn none() -> Self {
-        Self { hold_probes: 0, contract_probes: 0, ..Self::default() }
+        Self {
+            hold_probes: 0,
+            contract_probes: 0,
+            ..Self::default()
+        }
     }
 
     /// Total probe count.
@@ -106,13 +124,22 @@ impl ProbeParams {
             return Err(format!("probe max_spin = {} must be ≥ 0", self.max_spin));
         }
         if !(self.push_duration.is_finite() && self.push_duration >= 0.0) {
-            return Err(format!("probe push_duration = {} must be ≥ 0", self.push_duration));
+            return Err(format!(
+                "probe push_duration = {} must be ≥ 0",
+                self.push_duration
+            ));
         }
         if !(0.0..=1.0).contains(&self.min_speed_fraction) {
-            return Err(format!("probe min_speed_fraction = {} must be in [0, 1]", self.min_speed_fraction));
+            return Err(format!(
+                "probe min_speed_fraction = {} must be in [0, 1]",
+                self.min_speed_fraction
+            ));
         }
         if self.count() > 1000 {
-            return Err(format!("{} probes is too many (at most 1000)", self.count()));
+            return Err(format!(
+                "{} probes is too many (at most 1000)",
+                self.count()
+            ));
         }
         Ok(())
     }
@@ -164,12 +191,26 @@ impl Disturbance {
                 let dir = offset + TAU * k as f64 / n as f64;
                 let speed = p.max_speed * rng.uniform(p.min_speed_fraction, 1.0);
                 let spin = p.max_spin * rng.uniform(-1.0, 1.0);
-                probes.push(Probe { time: time(k), duration: p.push_duration, velocity: Vec2::new(dir.cos(), dir.sin()) * speed, spin });
+                probes.push(Probe {
+                    time: time(k),
+                    duration: p.push_duration,
+                    velocity: Vec2::new(dir.cos(), dir.sin()) * speed,
+                    spin,
+                });
             }
         };
         let (nh, nc) = (p.hold_probes, p.contract_probes);
         spread(nh, &|k| params.hold_time * k as f64 / nh as f64, rng);
-        spread(nc, &|k| params.hold_time + (k as f64 + 0.5) * contraction_time / nc as f64, rng);
-        Self { translation, rotation, scale, probes }
+        spread(
+            nc,
+            &|k| params.hold_time + (k as f64 + 0.5) * contraction_time / nc as f64,
+            rng,
+        );
+        Self {
+            translation,
+            rotation,
+            scale,
+            probes,
+        }
     }
 }

@@ -12,7 +12,10 @@
 //! not escape.
 
 use super::render::rasterise;
-use super::{parallel_map, replay_setup, trial_seed, FingerTarget, ReplayError, ReplayOutcome, ReplayParams, ReplaySetup};
+use super::{
+    parallel_map, replay_setup, trial_seed, FingerTarget, ReplayError, ReplayOutcome, ReplayParams,
+    ReplaySetup,
+};
 use crate::input::mask::{shape_from_mask, MaskParams};
 use crate::input::{builtin, Shape};
 use crate::kernel::Vec2;
@@ -63,7 +66,11 @@ impl Tally {
 
     /// Fraction of successful trials (1 when there were none).
     pub fn success_rate(&self) -> f64 {
-        if self.trials == 0 { 1.0 } else { self.successes() as f64 / self.trials as f64 }
+        if self.trials == 0 {
+            1.0
+        } else {
+            self.successes() as f64 / self.trials as f64
+        }
     }
 
     /// Whether every trial succeeded.
@@ -95,7 +102,10 @@ impl Default for Table2Params {
         Self {
             trials: 50,
             omegas: TABLE2_OMEGAS.to_vec(),
-            replay: ReplayParams { error: super::PerceptionError::table2(), ..ReplayParams::default() },
+            replay: ReplayParams {
+                error: super::PerceptionError::table2(),
+                ..ReplayParams::default()
+            },
             plan: PlanParams::default(),
             seed: 0,
             threads: super::default_threads(),
@@ -127,7 +137,11 @@ pub struct Table2Row {
 
 /// The three Table 2 targets (DESIGN §7), in the paper's row order.
 pub fn table2_targets() -> Vec<Shape> {
-    vec![builtin::rectangle(), builtin::cylinder(), builtin::polygon()]
+    vec![
+        builtin::rectangle(),
+        builtin::cylinder(),
+        builtin::polygon(),
+    ]
 }
 
 /// Runs Table 2 on the paper's targets.
@@ -138,11 +152,16 @@ pub fn table2(params: &Table2Params) -> Result<Vec<Table2Row>, ReplayError> {
 /// Runs Table 2 on `targets`.
 pub fn table2_on(targets: &[Shape], params: &Table2Params) -> Result<Vec<Table2Row>, ReplayError> {
     params.replay.validate()?;
-    let plan_params = PlanParams { finger_radius: params.replay.finger_radius, ..params.plan.clone() };
+    let plan_params = PlanParams {
+        finger_radius: params.replay.finger_radius,
+        ..params.plan.clone()
+    };
     let mut setups = Vec::new();
     for shape in targets {
-        let report = plan(shape, &plan_params)
-            .map_err(|e| ReplayError::Plan { shape: shape.name.clone(), reason: e.to_string() })?;
+        let report = plan(shape, &plan_params).map_err(|e| ReplayError::Plan {
+            shape: shape.name.clone(),
+            reason: e.to_string(),
+        })?;
         setups.push(ReplaySetup::from_report(&report)?);
     }
     // One flat job list (target, ω, trial) so that both threads stay busy to the end.
@@ -171,7 +190,12 @@ pub fn table2_on(targets: &[Shape], params: &Table2Params) -> Result<Vec<Table2R
             }
             cells.push(Table2Cell { omega, tally });
         }
-        rows.push(Table2Row { target: shape.name.clone(), margin: setup.margin, fingers: setup.fingers.len(), cells });
+        rows.push(Table2Row {
+            target: shape.name.clone(),
+            margin: setup.margin,
+            fingers: setup.fingers.len(),
+            cells,
+        });
     }
     Ok(rows)
 }
@@ -238,14 +262,22 @@ pub fn units_per_cm(units: &str) -> Option<f64> {
 type ResolutionTrial = (usize, Option<f64>, Option<ReplayOutcome>);
 
 /// Runs the resolution experiment on `shape` (metric units).
-pub fn resolution(shape: &Shape, params: &ResolutionParams) -> Result<Vec<ResolutionRow>, ReplayError> {
+pub fn resolution(
+    shape: &Shape,
+    params: &ResolutionParams,
+) -> Result<Vec<ResolutionRow>, ReplayError> {
     params.replay.validate()?;
     let per_cm = units_per_cm(&shape.units).ok_or_else(|| {
-        ReplayError::Params(format!("{}: the resolution experiment needs metric units (m, cm, mm), not {:?}", shape.name, shape.units))
+        ReplayError::Params(format!(
+            "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
+            shape.name, shape.units
+        ))
     })?;
     for &r in &params.px_per_cm {
         if !(r.is_finite() && r > 0.0) {
-            return Err(ReplayError::Params(format!("resolution {r} px/cm must be > 0")));
+            return Err(ReplayError::Params(format!(
+                "resolution {r} px/cm must be > 0"
+            )));
         }
     }
     let (nr, k) = (params.px_per_cm.len(), params.trials);
@@ -271,7 +303,11 @@ pub fn resolution(shape: &Shape, params: &ResolutionParams) -> Result<Vec<Resolu
         rows.push(ResolutionRow {
             px_per_cm,
             boundary_points: points as f64 / k.max(1) as f64,
-            mean_margin: if planned > 0 { margin / planned as f64 } else { 0.0 },
+            mean_margin: if planned > 0 {
+                margin / planned as f64
+            } else {
+                0.0
+            },
             tally,
         });
     }
@@ -279,17 +315,35 @@ pub fn resolution(shape: &Shape, params: &ResolutionParams) -> Result<Vec<Resolu
 }
 
 /// One resolution trial: render at a seeded offset, trace, plan in pixels, replay on the truth.
-fn resolution_trial(shape: &Shape, px_per_unit: f64, seed: u64, params: &ResolutionParams) -> Result<ResolutionTrial, ReplayError> {
+fn resolution_trial(
+    shape: &Shape,
+    px_per_unit: f64,
+    seed: u64,
+    params: &ResolutionParams,
+) -> Result<ResolutionTrial, ReplayError> {
     let mut rng = Rng::new(seed);
     let offset = Vec2::new(rng.next_f64(), rng.next_f64());
     let Some((mask, raster)) = rasterise(shape, px_per_unit, offset, 2) else {
-        return Err(ReplayError::Params(format!("{px_per_unit} px per unit makes too large an image")));
+        return Err(ReplayError::Params(format!(
+            "{px_per_unit} px per unit makes too large an image"
+        )));
     };
-    let Ok(traced) = shape_from_mask(Path::new(&shape.name), &shape.name, &mask, &MaskParams { min_component_pixels: 1, ..MaskParams::default() }) else {
+    let Ok(traced) = shape_from_mask(
+        Path::new(&shape.name),
+        &shape.name,
+        &mask,
+        &MaskParams {
+            min_component_pixels: 1,
+            ..MaskParams::default()
+        },
+    ) else {
         return Ok((0, None, None)); // nothing visible at this resolution: no plan
     };
     let points = traced.outer_polygon(0).len();
-    let plan_params = PlanParams { finger_radius: params.replay.finger_radius * px_per_unit, ..params.plan.clone() };
+    let plan_params = PlanParams {
+        finger_radius: params.replay.finger_radius * px_per_unit,
+        ..params.plan.clone()
+    };
     let Ok(report) = plan(&traced, &plan_params) else {
         return Ok((points, None, None));
     };
@@ -298,11 +352,27 @@ fn resolution_trial(shape: &Shape, px_per_unit: f64, seed: u64, params: &Resolut
     };
     let setup = ReplaySetup {
         shape: shape.clone(),
-        fingers: p.fingers.iter().map(|f| FingerTarget { contact: raster.to_shape(f.contact), normal: f.normal }).collect(),
+        fingers: p
+            .fingers
+            .iter()
+            .map(|f| FingerTarget {
+                contact: raster.to_shape(f.contact),
+                normal: f.normal,
+            })
+            .collect(),
         margin: p.margin / px_per_unit,
     };
-    let overtravel = if params.overtravel_one_pixel { 1.0 / px_per_unit } else { params.replay.overtravel };
-    let replay = ReplayParams { seed: rng.next_u64(), record_every: 0, overtravel, ..params.replay.clone() };
+    let overtravel = if params.overtravel_one_pixel {
+        1.0 / px_per_unit
+    } else {
+        params.replay.overtravel
+    };
+    let replay = ReplayParams {
+        seed: rng.next_u64(),
+        record_every: 0,
+        overtravel,
+        ..params.replay.clone()
+    };
     let r = replay_setup(&setup, &replay, &mut ())?;
     Ok((points, Some(setup.margin), Some(r.outcome)))
 }

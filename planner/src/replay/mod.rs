@@ -44,7 +44,7 @@ pub use disturb::{Disturbance, PerceptionError, Probe, ProbeParams};
 use crate::input::Shape;
 use crate::kernel::Vec2;
 use crate::plan::PlanReport;
-use crate::record::{ReplayFrame, Recorder};
+use crate::record::{Recorder, ReplayFrame};
 use crate::rng::Rng;
 use world::World;
 
@@ -143,8 +143,14 @@ impl ReplayParams {
             overtravel: self.overtravel * k,
             length_unit: self.length_unit * k,
             areal_density: self.areal_density / (k * k),
-            error: PerceptionError { max_translation: self.error.max_translation * k, ..self.error.clone() },
-            probes: ProbeParams { max_speed: self.probes.max_speed * k, ..self.probes.clone() },
+            error: PerceptionError {
+                max_translation: self.error.max_translation * k,
+                ..self.error.clone()
+            },
+            probes: ProbeParams {
+                max_speed: self.probes.max_speed * k,
+                ..self.probes.clone()
+            },
             ..self.clone()
         }
     }
@@ -183,7 +189,10 @@ impl ReplayParams {
             }
         }
         if self.omega >= 1.0 {
-            return bad(format!("omega = {} must be < 1 (paper: ω ∈ [0, 1))", self.omega));
+            return bad(format!(
+                "omega = {} must be < 1 (paper: ω ∈ [0, 1))",
+                self.omega
+            ));
         }
         if self.dt > 0.05 {
             return bad(format!("dt = {} s is too coarse (at most 0.05 s)", self.dt));
@@ -357,25 +366,46 @@ impl ReplaySetup {
         let plan = report.plan().ok_or(ReplayError::NoPlan)?;
         Ok(Self {
             shape: report.shape.clone(),
-            fingers: plan.fingers.iter().map(|f| FingerTarget { contact: f.contact, normal: f.normal }).collect(),
+            fingers: plan
+                .fingers
+                .iter()
+                .map(|f| FingerTarget {
+                    contact: f.contact,
+                    normal: f.normal,
+                })
+                .collect(),
             margin: plan.margin,
         })
     }
 }
 
 /// Replays the plan of `report` with `params`, sending every kept frame and the verdict to `rec`.
-pub fn replay(report: &PlanReport, params: &ReplayParams, rec: &mut dyn Recorder) -> Result<ReplayResult, ReplayError> {
+pub fn replay(
+    report: &PlanReport,
+    params: &ReplayParams,
+    rec: &mut dyn Recorder,
+) -> Result<ReplayResult, ReplayError> {
     replay_setup(&ReplaySetup::from_report(report)?, params, rec)
 }
 
 /// Replays `setup` with `params`, sending every kept frame and the verdict to `rec`.
-pub fn replay_setup(setup: &ReplaySetup, params: &ReplayParams, rec: &mut dyn Recorder) -> Result<ReplayResult, ReplayError> {
+pub fn replay_setup(
+    setup: &ReplaySetup,
+    params: &ReplayParams,
+    rec: &mut dyn Recorder,
+) -> Result<ReplayResult, ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(format!("{} fingers cannot cage anything", setup.fingers.len())));
+        return Err(ReplayError::Params(format!(
+            "{} fingers cannot cage anything",
+            setup.fingers.len()
+        )));
     }
     if !(setup.margin.is_finite() && setup.margin >= 0.0) {
-        return Err(ReplayError::Params(format!("margin {} must be ≥ 0", setup.margin)));
+        return Err(ReplayError::Params(format!(
+            "margin {} must be ≥ 0",
+            setup.margin
+        )));
     }
     let mut rng = Rng::new(params.seed);
     let contraction_time = params.omega * setup.margin / params.contraction_speed;
@@ -394,14 +424,22 @@ pub fn replay_with_disturbance(
 ) -> Result<ReplayResult, ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(format!("{} fingers cannot cage anything", setup.fingers.len())));
+        return Err(ReplayError::Params(format!(
+            "{} fingers cannot cage anything",
+            setup.fingers.len()
+        )));
     }
     let mut sorted = disturbance.clone();
     sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
     run_checked(setup, params, &sorted, rec)
 }
 
-fn run_checked(setup: &ReplaySetup, params: &ReplayParams, d: &Disturbance, rec: &mut dyn Recorder) -> Result<ReplayResult, ReplayError> {
+fn run_checked(
+    setup: &ReplaySetup,
+    params: &ReplayParams,
+    d: &Disturbance,
+    rec: &mut dyn Recorder,
+) -> Result<ReplayResult, ReplayError> {
     let mut world = World::new(setup, params, d)?;
     let result = world.run(params, d, rec);
     rec.replay_verdict(&verdict_text(&result, params));
@@ -423,7 +461,10 @@ pub fn verdict_text(r: &ReplayResult, params: &ReplayParams) -> String {
         params.seed
     );
     if !r.shifted_fingers.is_empty() {
-        s.push_str(&format!("; fingers {:?} started at first contact", r.shifted_fingers));
+        s.push_str(&format!(
+            "; fingers {:?} started at first contact",
+            r.shifted_fingers
+        ));
     }
     s
 }
@@ -444,7 +485,11 @@ pub fn replay_trials(
 ) -> Result<Vec<ReplayResult>, ReplayError> {
     params.validate()?;
     parallel_map(trials, threads, |i| {
-        let p = ReplayParams { seed: trial_seed(params.seed, i as u64), record_every: 0, ..params.clone() };
+        let p = ReplayParams {
+            seed: trial_seed(params.seed, i as u64),
+            record_every: 0,
+            ..params.clone()
+        };
         replay_setup(setup, &p, &mut ())
     })
     .into_iter()
@@ -475,12 +520,18 @@ pub fn parallel_map<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> T + 
                 })
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("replay worker panicked")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("replay worker panicked"))
+            .collect()
     });
     for (i, v) in parts.into_iter().flatten() {
         slots[i] = Some(v);
     }
-    slots.into_iter().map(|v| v.expect("every index computed")).collect()
+    slots
+        .into_iter()
+        .map(|v| v.expect("every index computed"))
+        .collect()
 }
 
 /// Threads worth using on this machine (at least 1).
@@ -499,7 +550,11 @@ pub(crate) fn hulls_disjoint(a: &[Vec2], b: &[Vec2]) -> bool {
             let e = poly[(i + 1) % n] - poly[i];
             let axis = Vec2::new(e.y, -e.x);
             let range = |p: &[Vec2]| {
-                p.iter().map(|q| q.dot(&axis)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| (lo.min(d), hi.max(d)))
+                p.iter()
+                    .map(|q| q.dot(&axis))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+                        (lo.min(d), hi.max(d))
+                    })
             };
             let ((alo, ahi), (blo, bhi)) = (range(&ha), range(&hb));
             ahi < blo || bhi < alo

@@ -37,7 +37,12 @@ pub const MAX_RASTER_PIXELS: usize = 16 * 1024 * 1024;
 /// Renders `shape` at `px_per_unit`, shifted by `offset` pixels (sub-pixel placement of the object
 /// in the camera's grid, each coordinate in `[0, 1)`), with `pad` background pixels around it.
 /// Returns `None` when the image would exceed [`MAX_RASTER_PIXELS`] or the scale is not positive.
-pub fn rasterise(shape: &Shape, px_per_unit: f64, offset: Vec2, pad: usize) -> Option<(Mask, Raster)> {
+pub fn rasterise(
+    shape: &Shape,
+    px_per_unit: f64,
+    offset: Vec2,
+    pad: usize,
+) -> Option<(Mask, Raster)> {
     if !(px_per_unit.is_finite() && px_per_unit > 0.0) {
         return None;
     }
@@ -54,7 +59,11 @@ pub fn rasterise(shape: &Shape, px_per_unit: f64, offset: Vec2, pad: usize) -> O
     if w.saturating_mul(h) > MAX_RASTER_PIXELS {
         return None;
     }
-    let raster = Raster { origin, px_per_unit, size: (w, h) };
+    let raster = Raster {
+        origin,
+        px_per_unit,
+        size: (w, h),
+    };
     let mut pixels = vec![false; w * h];
     for row in 0..h {
         for col in 0..w {
@@ -62,14 +71,23 @@ pub fn rasterise(shape: &Shape, px_per_unit: f64, offset: Vec2, pad: usize) -> O
             pixels[row * w + col] = contains(shape, centre);
         }
     }
-    Some((Mask { width: w, height: h, pixels }, raster))
+    Some((
+        Mask {
+            width: w,
+            height: h,
+            pixels,
+        },
+        raster,
+    ))
 }
 
 /// Whether `p` lies inside the shape (outer boundary, minus holes).
 pub fn contains(shape: &Shape, p: Vec2) -> bool {
     match &shape.outline {
         Outline::Circle { center, radius } => (p - center).norm_squared() < radius * radius,
-        Outline::Polygon { outer, holes, .. } => inside_ring(outer, p) && !holes.iter().any(|h| inside_ring(h, p)),
+        Outline::Polygon { outer, holes, .. } => {
+            inside_ring(outer, p) && !holes.iter().any(|h| inside_ring(h, p))
+        }
     }
 }
 
@@ -96,7 +114,8 @@ mod tests {
 
     #[test]
     fn a_square_covers_its_area_in_pixels() {
-        let (mask, raster) = rasterise(&builtin::rectangle(), 100.0, Vec2::new(0.25, 0.25), 2).unwrap();
+        let (mask, raster) =
+            rasterise(&builtin::rectangle(), 100.0, Vec2::new(0.25, 0.25), 2).unwrap();
         let set = mask.pixels.iter().filter(|&&p| p).count();
         assert_eq!(set, 100, "0.1 m at 100 px/m is 10 × 10 pixels");
         let back = raster.to_shape(raster.to_px(Vec2::new(0.01, -0.02)));

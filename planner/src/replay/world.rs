@@ -1,14 +1,17 @@
 //! The rapier scene of one replay: the object body, the finger discs, and the stepping loop
 //! (steps 1–5 of the module doc of [`super`]).
 
-use super::{hulls_disjoint, Disturbance, ReplayError, ReplayOutcome, ReplayParams, ReplayResult, ReplaySetup};
+use super::{
+    hulls_disjoint, Disturbance, ReplayError, ReplayOutcome, ReplayParams, ReplayResult,
+    ReplaySetup,
+};
 use crate::input::{Outline, Shape};
 use crate::kernel::{signed_area, Vec2};
-use crate::record::{ReplayFrame, Recorder};
+use crate::record::{Recorder, ReplayFrame};
 use parry2d::shape::{Ball, Compound, TriMesh};
 use rapier2d::prelude::{
-    ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle, SharedShape,
-    Vector as RVec,
+    ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
+    SharedShape, Vector as RVec,
 };
 
 /// Vertices used to draw a circle in the frames.
@@ -60,7 +63,10 @@ fn polygon_centroid(p: &[Vec2]) -> Vec2 {
 }
 
 fn object_model(shape: &Shape, scale: f64) -> Result<ObjectModel, ReplayError> {
-    let fail = |reason: &str| ReplayError::Collider { shape: shape.name.clone(), reason: reason.to_string() };
+    let fail = |reason: &str| ReplayError::Collider {
+        shape: shape.name.clone(),
+        reason: reason.to_string(),
+    };
     let k = 1.0 + scale;
     let outline = shape.outer_polygon(CIRCLE_FRAME_VERTICES);
     let centroid = match &shape.outline {
@@ -78,12 +84,17 @@ fn object_model(shape: &Shape, scale: f64) -> Result<ObjectModel, ReplayError> {
                 SharedShape::convex_hull(&pts).ok_or_else(|| fail("degenerate convex hull"))?
             } else {
                 let mesh = TriMesh::from_polygon(pts).ok_or_else(|| fail("ear clipping failed"))?;
-                let compound = Compound::decompose_trimesh(&mesh).ok_or_else(|| fail("convex decomposition failed"))?;
+                let compound = Compound::decompose_trimesh(&mesh)
+                    .ok_or_else(|| fail("convex decomposition failed"))?;
                 SharedShape::new(compound)
             }
         }
     };
-    Ok(ObjectModel { centroid, local_outline, collider })
+    Ok(ObjectModel {
+        centroid,
+        local_outline,
+        collider,
+    })
 }
 
 /// The scene of one replay.
@@ -103,7 +114,11 @@ pub(super) struct World {
 
 impl World {
     /// Builds the object at its true pose and places the fingers (steps 1–2).
-    pub(super) fn new(setup: &ReplaySetup, params: &ReplayParams, d: &Disturbance) -> Result<Self, ReplayError> {
+    pub(super) fn new(
+        setup: &ReplaySetup,
+        params: &ReplayParams,
+        d: &Disturbance,
+    ) -> Result<Self, ReplayError> {
         let model = object_model(&setup.shape, d.scale)?;
         let mut pw = PhysicsWorld::new();
         pw.gravity = RVec::ZERO;
@@ -144,20 +159,34 @@ impl World {
         let c = &self.pw.colliders[self.object_collider];
         parry2d::query::distance(&Pose::IDENTITY, &self.finger_ball, c.position(), c.shape())
             .map(|_| ())
-            .map_err(|_| ReplayError::Collider { shape: "object".into(), reason: "distance query unsupported".into() })
+            .map_err(|_| ReplayError::Collider {
+                shape: "object".into(),
+                reason: "distance query unsupported".into(),
+            })
     }
 
     /// Gap between a finger disc centred at `p` and the object, at the object's current pose.
     fn gap(&self, p: Vec2) -> f64 {
         let c = &self.pw.colliders[self.object_collider];
-        parry2d::query::distance(&Pose::from_translation(rv(p)), &self.finger_ball, c.position(), c.shape())
-            .map_or(f64::INFINITY, |d| d.distance)
+        parry2d::query::distance(
+            &Pose::from_translation(rv(p)),
+            &self.finger_ball,
+            c.position(),
+            c.shape(),
+        )
+        .map_or(f64::INFINITY, |d| d.distance)
     }
 
     /// How deep a finger disc centred at `p` overlaps the object (0 when it does not).
     fn penetration(&self, p: Vec2) -> f64 {
         let c = &self.pw.colliders[self.object_collider];
-        match parry2d::query::contact(&Pose::from_translation(rv(p)), &self.finger_ball, c.position(), c.shape(), 0.0) {
+        match parry2d::query::contact(
+            &Pose::from_translation(rv(p)),
+            &self.finger_ball,
+            c.position(),
+            c.shape(),
+            0.0,
+        ) {
             Ok(Some(contact)) => (-contact.dist).max(0.0),
             _ => 0.0,
         }
@@ -166,7 +195,12 @@ impl World {
     /// Step 2: each finger comes in from far outside along its normal to `ω·b`, stopping at first
     /// contact if the true object is in the way.
     fn place_fingers(&mut self, setup: &ReplaySetup, params: &ReplayParams) {
-        let reach = self.model.local_outline.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let reach = self
+            .model
+            .local_outline
+            .iter()
+            .map(|p| p.norm())
+            .fold(0.0, f64::max);
         let s0 = params.omega * setup.margin;
         let tol = params.contact_tolerance;
         for (k, f) in setup.fingers.iter().enumerate() {
@@ -186,10 +220,18 @@ impl World {
             if s > s0 + 1e-12 * (1.0 + s0) {
                 self.shifted.push(k);
             }
-            let body = RigidBodyBuilder::kinematic_position_based().translation(rv(end + f.normal * s));
-            let collider = ColliderBuilder::ball(params.finger_radius).friction(params.friction).restitution(0.0);
+            let body =
+                RigidBodyBuilder::kinematic_position_based().translation(rv(end + f.normal * s));
+            let collider = ColliderBuilder::ball(params.finger_radius)
+                .friction(params.friction)
+                .restitution(0.0);
             let (handle, _) = self.pw.insert(body, collider);
-            self.fingers.push(Finger { body: handle, end, normal: f.normal, s });
+            self.fingers.push(Finger {
+                body: handle,
+                end,
+                normal: f.normal,
+                s,
+            });
         }
         self.fingers_start = self.fingers.iter().map(Finger::centre).collect();
     }
@@ -203,7 +245,11 @@ impl World {
     fn object_outline(&self) -> Vec<Vec2> {
         let (t, a) = self.object_pose();
         let (s, c) = a.sin_cos();
-        self.model.local_outline.iter().map(|p| t + Vec2::new(c * p.x - s * p.y, s * p.x + c * p.y)).collect()
+        self.model
+            .local_outline
+            .iter()
+            .map(|p| t + Vec2::new(c * p.x - s * p.y, s * p.x + c * p.y))
+            .collect()
     }
 
     fn frame(&self, time: f64) -> ReplayFrame {
@@ -243,7 +289,12 @@ impl World {
     }
 
     /// Steps 3–5: hold with probes, contract with probes, judge.
-    pub(super) fn run(&mut self, params: &ReplayParams, d: &Disturbance, rec: &mut dyn Recorder) -> ReplayResult {
+    pub(super) fn run(
+        &mut self,
+        params: &ReplayParams,
+        d: &Disturbance,
+        rec: &mut dyn Recorder,
+    ) -> ReplayResult {
         let dt = params.dt;
         let max_steps = (params.max_time / dt).ceil() as usize;
         let tol = params.contact_tolerance;
@@ -274,7 +325,9 @@ impl World {
                 }
                 all_stopped = false;
                 if contracting {
-                    let ds = (params.contraction_speed * dt).min(f.s + params.overtravel).min((gap - 0.5 * tol).max(0.0));
+                    let ds = (params.contraction_speed * dt)
+                        .min(f.s + params.overtravel)
+                        .min((gap - 0.5 * tol).max(0.0));
                     f.s -= ds;
                     let c = f.centre();
                     self.pw.bodies[f.body].set_next_kinematic_translation(rv(c));
@@ -284,7 +337,9 @@ impl World {
             steps += 1;
             let time = steps as f64 * dt;
             let (_, angle) = self.object_pose();
-            rotation += (angle - prev_angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            rotation += (angle - prev_angle + std::f64::consts::PI)
+                .rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
             prev_angle = angle;
             if hulls_disjoint(&self.object_outline(), &self.finger_centres()) {
                 escaped_at = Some(time);
@@ -294,8 +349,12 @@ impl World {
                 keep(self.frame(time), &mut frames, rec);
             }
             let b = &self.pw.bodies[self.object];
-            let at_rest = b.linvel().length() <= params.rest_speed && b.angvel().abs() <= params.rest_spin;
-            let pushing = d.probes.iter().any(|p| p.duration > 0.0 && t < p.time + p.duration);
+            let at_rest =
+                b.linvel().length() <= params.rest_speed && b.angvel().abs() <= params.rest_spin;
+            let pushing = d
+                .probes
+                .iter()
+                .any(|p| p.duration > 0.0 && t < p.time + p.duration);
             if all_stopped && at_rest && next_probe == d.probes.len() && !pushing {
                 rest += dt;
                 if rest >= params.settle_time - 1e-12 {
@@ -311,13 +370,28 @@ impl World {
         }
         let (centre, angle) = self.object_pose();
         let displacement = (centre - self.initial_pose.0).norm();
-        let in_contact: Vec<bool> = self.fingers.iter().map(|f| self.gap(f.centre()) <= tol).collect();
+        let in_contact: Vec<bool> = self
+            .fingers
+            .iter()
+            .map(|f| self.gap(f.centre()) <= tol)
+            .collect();
         let b = &self.pw.bodies[self.object];
-        let at_rest = b.linvel().length() <= params.rest_speed && b.angvel().abs() <= params.rest_spin;
+        let at_rest =
+            b.linvel().length() <= params.rest_speed && b.angvel().abs() <= params.rest_spin;
         let outcome = match escaped_at {
-            Some(time) => ReplayOutcome::Escaped { displacement, rotation, time },
-            None if at_rest && in_contact.iter().all(|&c| c) => ReplayOutcome::Immobilised { displacement, rotation },
-            None => ReplayOutcome::Stalled { displacement, rotation },
+            Some(time) => ReplayOutcome::Escaped {
+                displacement,
+                rotation,
+                time,
+            },
+            None if at_rest && in_contact.iter().all(|&c| c) => ReplayOutcome::Immobilised {
+                displacement,
+                rotation,
+            },
+            None => ReplayOutcome::Stalled {
+                displacement,
+                rotation,
+            },
         };
         ReplayResult {
             outcome,

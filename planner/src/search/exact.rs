@@ -29,7 +29,12 @@ impl SetSearch for Exact {
         "exact"
     }
 
-    fn max_margin(&mut self, table: &PairTable, n: usize, _rec: &mut dyn Recorder) -> Option<MaxMargin> {
+    fn max_margin(
+        &mut self,
+        table: &PairTable,
+        n: usize,
+        _rec: &mut dyn Recorder,
+    ) -> Option<MaxMargin> {
         max_margin(table, n)
     }
 
@@ -62,12 +67,20 @@ fn incoming_weights(t: &PairTable) -> Vec<f64> {
 
 #[inline]
 fn max_of(a: f64, b: f64) -> f64 {
-    if a > b { a } else { b }
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 #[inline]
 fn min_of(a: f64, b: f64) -> f64 {
-    if a < b { a } else { b }
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 /// The largest breaking margin of any closure `n`-set, with one set attaining it.
@@ -85,8 +98,12 @@ pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
     let (mut best, mut best_set) = evenly_spaced_bound(t, n);
     let mut starts: Vec<(f64, usize)> = (0..=size - n)
         .map(|s| {
-            let out_best = t.weight_row(s)[s + 1..].iter().fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
-            let in_best = win[s * size + s + 1..(s + 1) * size].iter().fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
+            let out_best = t.weight_row(s)[s + 1..]
+                .iter()
+                .fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
+            let in_best = win[s * size + s + 1..(s + 1) * size]
+                .iter()
+                .fold(f64::NEG_INFINITY, |a, &b| max_of(a, b));
             (min_of(out_best, in_best), s)
         })
         .collect();
@@ -115,7 +132,10 @@ pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
             }
         }
     }
-    (!best_set.is_empty()).then_some(MaxMargin { fingers: best_set, margin: best })
+    (!best_set.is_empty()).then_some(MaxMargin {
+        fingers: best_set,
+        margin: best,
+    })
 }
 
 /// `max_i min(a[i], b[i])`, in four independent lanes so the compiler can vectorise it.
@@ -164,7 +184,9 @@ fn evenly_spaced_bound(t: &PairTable, n: usize) -> (f64, Vec<usize>) {
         if set.windows(2).any(|w| w[0] >= w[1]) || set[n - 1] >= size {
             continue;
         }
-        let b = (0..n).map(|k| t.weight(set[k], set[(k + 1) % n])).fold(f64::INFINITY, min_of);
+        let b = (0..n)
+            .map(|k| t.weight(set[k], set[(k + 1) % n]))
+            .fold(f64::INFINITY, min_of);
         if b > best.0 {
             best = (b, set);
         }
@@ -214,7 +236,11 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
         for j in s + 1..size {
             let ok = md[j * size + s] < inf;
             cost[1][j] = if ok { t.dist(s, j) } else { inf };
-            marg[1][j] = if ok { t.weight(s, j) } else { f64::NEG_INFINITY };
+            marg[1][j] = if ok {
+                t.weight(s, j)
+            } else {
+                f64::NEG_INFINITY
+            };
         }
         // Partial paths that cannot reach the incumbent's tie cell are not extended.
         let bound = best.as_ref().map_or(inf, |b| b.scatter + 2.0 * quantum);
@@ -258,10 +284,16 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
             }
             let total = cost[n - 1][j] + t.dist(j, s);
             let margin = min_of(marg[n - 1][j], t.weight(j, s));
-            let wins = best.as_ref().is_none_or(|b| better(t, total, margin, b.scatter, b.margin));
+            let wins = best
+                .as_ref()
+                .is_none_or(|b| better(t, total, margin, b.scatter, b.margin));
             if wins {
                 let fingers = backtrack_scatter(t, &cost, &marg, &md, s, j, n);
-                best = Some(MinScatter { fingers, margin, scatter: total });
+                best = Some(MinScatter {
+                    fingers,
+                    margin,
+                    scatter: total,
+                });
             }
         }
     }

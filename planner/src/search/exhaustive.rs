@@ -19,7 +19,12 @@ impl SetSearch for Exhaustive {
         "exhaustive"
     }
 
-    fn max_margin(&mut self, table: &PairTable, n: usize, _rec: &mut dyn Recorder) -> Option<MaxMargin> {
+    fn max_margin(
+        &mut self,
+        table: &PairTable,
+        n: usize,
+        _rec: &mut dyn Recorder,
+    ) -> Option<MaxMargin> {
         max_margin(table, n)
     }
 
@@ -47,10 +52,20 @@ pub fn max_margin(table: &PairTable, n: usize) -> Option<MaxMargin> {
         set[0] = first;
         max_rec(table, n, 1, f64::INFINITY, &mut set, &mut best);
     }
-    (!best.1.is_empty()).then(|| MaxMargin { fingers: best.1, margin: best.0 })
+    (!best.1.is_empty()).then(|| MaxMargin {
+        fingers: best.1,
+        margin: best.0,
+    })
 }
 
-fn max_rec(t: &PairTable, n: usize, depth: usize, running: f64, set: &mut [usize], best: &mut (f64, Vec<usize>)) {
+fn max_rec(
+    t: &PairTable,
+    n: usize,
+    depth: usize,
+    running: f64,
+    set: &mut [usize],
+    best: &mut (f64, Vec<usize>),
+) {
     let last = set[depth - 1];
     for next in last + 1..=t.len() - (n - depth) {
         let m = running.min(t.weight(last, next));
@@ -70,40 +85,71 @@ fn max_rec(t: &PairTable, n: usize, depth: usize, running: f64, set: &mut [usize
 }
 
 /// The least-scatter closure set whose neighbour slacks all exceed `threshold`.
-pub fn min_scatter(table: &PairTable, n: usize, threshold: f64, kind: ScatterKind) -> Option<MinScatter> {
+pub fn min_scatter(
+    table: &PairTable,
+    n: usize,
+    threshold: f64,
+    kind: ScatterKind,
+) -> Option<MinScatter> {
     let mut best: Option<MinScatter> = None;
-    for_each_candidate(table, n, threshold, kind, &mut |set, margin, scatter, bound| {
-        let wins = match &best {
-            None => true,
-            Some(b) => better(table, scatter, margin, b.scatter, b.margin),
-        };
-        if wins {
-            best = Some(MinScatter { fingers: set.to_vec(), margin, scatter });
-        }
-        *bound = best.as_ref().map_or(f64::INFINITY, |b| b.scatter);
-    });
+    for_each_candidate(
+        table,
+        n,
+        threshold,
+        kind,
+        &mut |set, margin, scatter, bound| {
+            let wins = match &best {
+                None => true,
+                Some(b) => better(table, scatter, margin, b.scatter, b.margin),
+            };
+            if wins {
+                best = Some(MinScatter {
+                    fingers: set.to_vec(),
+                    margin,
+                    scatter,
+                });
+            }
+            *bound = best.as_ref().map_or(f64::INFINITY, |b| b.scatter);
+        },
+    );
     best
 }
 
 /// Up to `limit` candidate sets (margin above `threshold`) with the least scatter, sorted by
 /// scatter: Algorithm 1's candidate set `𝒟_n` as the viewer's table shows it.
-pub fn candidates(table: &PairTable, n: usize, threshold: f64, kind: ScatterKind, limit: usize) -> Vec<MinScatter> {
+pub fn candidates(
+    table: &PairTable,
+    n: usize,
+    threshold: f64,
+    kind: ScatterKind,
+    limit: usize,
+) -> Vec<MinScatter> {
     let mut out: Vec<MinScatter> = Vec::new();
-    for_each_candidate(table, n, threshold, kind, &mut |set, margin, scatter, bound| {
-        out.push(MinScatter { fingers: set.to_vec(), margin, scatter });
-        if out.len() >= 2 * limit.max(1) {
-            out.sort_by(|a, b| {
-                let (ka, kb) = (table.scatter_key(a.scatter), table.scatter_key(b.scatter));
-                ka.total_cmp(&kb).then(b.margin.total_cmp(&a.margin))
+    for_each_candidate(
+        table,
+        n,
+        threshold,
+        kind,
+        &mut |set, margin, scatter, bound| {
+            out.push(MinScatter {
+                fingers: set.to_vec(),
+                margin,
+                scatter,
             });
-            out.truncate(limit);
-            *bound = out.last().map_or(f64::INFINITY, |c| c.scatter).next_up();
-        }
-    });
+            if out.len() >= 2 * limit.max(1) {
+                out.sort_by(|a, b| {
+                    let (ka, kb) = (table.scatter_key(a.scatter), table.scatter_key(b.scatter));
+                    ka.total_cmp(&kb).then(b.margin.total_cmp(&a.margin))
+                });
+                out.truncate(limit);
+                *bound = out.last().map_or(f64::INFINITY, |c| c.scatter).next_up();
+            }
+        },
+    );
     out.sort_by(|a, b| {
-                let (ka, kb) = (table.scatter_key(a.scatter), table.scatter_key(b.scatter));
-                ka.total_cmp(&kb).then(b.margin.total_cmp(&a.margin))
-            });
+        let (ka, kb) = (table.scatter_key(a.scatter), table.scatter_key(b.scatter));
+        ka.total_cmp(&kb).then(b.margin.total_cmp(&a.margin))
+    });
     out.truncate(limit);
     out
 }
@@ -123,7 +169,14 @@ fn for_each_candidate(
     }
     let mut set = vec![0usize; n];
     let mut bound = f64::INFINITY;
-    let mut ctx = Ctx { t: table, n, threshold, kind, visit, bound: &mut bound };
+    let mut ctx = Ctx {
+        t: table,
+        n,
+        threshold,
+        kind,
+        visit,
+        bound: &mut bound,
+    };
     for first in 0..=size - n {
         set[0] = first;
         scatter_rec(&mut ctx, 1, f64::INFINITY, 0.0, &mut set);

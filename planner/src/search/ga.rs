@@ -80,7 +80,11 @@ impl GaParams {
         if self.generations == 0 || self.tournament == 0 || self.elitism >= self.population {
             return Err("GA needs generations ≥ 1, tournament ≥ 1 and elitism < population".into());
         }
-        if !(p(self.crossover_rate) && p(self.mutation_rate) && p(self.jump_rate) && p(self.seeded_share)) {
+        if !(p(self.crossover_rate)
+            && p(self.mutation_rate)
+            && p(self.jump_rate)
+            && p(self.seeded_share))
+        {
             return Err("GA rates must be in [0, 1]".into());
         }
         Ok(())
@@ -126,7 +130,13 @@ impl Fitness {
             breaks += usize::from(w == f64::NEG_INFINITY);
         }
         let scatter = table_scatter(t, g, kind);
-        Self { margin, scatter, closure_breaks: breaks, slack, scatter_key: t.scatter_key(scatter) }
+        Self {
+            margin,
+            scatter,
+            closure_breaks: breaks,
+            slack,
+            scatter_key: t.scatter_key(scatter),
+        }
     }
 
     /// Whether `self` ranks above `other` in `phase`.
@@ -229,16 +239,17 @@ impl GaOutcome {
     /// Best genome and fitness.
     pub fn best(&self) -> (&[usize], Fitness) {
         match self {
-            GaOutcome::Converged { best, fitness, .. } | GaOutcome::MaxGenerations { best, fitness, .. } => {
-                (best, *fitness)
-            }
+            GaOutcome::Converged { best, fitness, .. }
+            | GaOutcome::MaxGenerations { best, fitness, .. } => (best, *fitness),
         }
     }
 
     /// Generation of the first appearance of the best genome.
     pub fn found_at(&self) -> usize {
         match self {
-            GaOutcome::Converged { found_at, .. } | GaOutcome::MaxGenerations { found_at, .. } => *found_at,
+            GaOutcome::Converged { found_at, .. } | GaOutcome::MaxGenerations { found_at, .. } => {
+                *found_at
+            }
         }
     }
 }
@@ -296,7 +307,16 @@ impl<'t> GaRun<'t> {
             population: Vec::new(),
             fitness: Vec::new(),
             generation: 0,
-            best: (Vec::new(), Fitness { margin: f64::NEG_INFINITY, scatter: f64::INFINITY, closure_breaks: usize::MAX, slack: f64::NEG_INFINITY, scatter_key: f64::INFINITY }),
+            best: (
+                Vec::new(),
+                Fitness {
+                    margin: f64::NEG_INFINITY,
+                    scatter: f64::INFINITY,
+                    closure_breaks: usize::MAX,
+                    slack: f64::NEG_INFINITY,
+                    scatter_key: f64::INFINITY,
+                },
+            ),
             found_at: 0,
             since_improvement: 0,
             index_offset: 0,
@@ -319,7 +339,9 @@ impl<'t> GaRun<'t> {
                     let jitter = 0.15 * size as f64 / self.n as f64;
                     (0..self.n)
                         .map(|i| {
-                            let x = offset + (i * size) as f64 / self.n as f64 + self.rng.uniform(-jitter, jitter);
+                            let x = offset
+                                + (i * size) as f64 / self.n as f64
+                                + self.rng.uniform(-jitter, jitter);
                             (x.rem_euclid(size as f64) as usize).min(size - 1)
                         })
                         .collect()
@@ -345,7 +367,11 @@ impl<'t> GaRun<'t> {
     }
 
     fn evaluate(&mut self) {
-        self.fitness = self.population.iter().map(|g| Fitness::of(self.table, g, self.kind)).collect();
+        self.fitness = self
+            .population
+            .iter()
+            .map(|g| Fitness::of(self.table, g, self.kind))
+            .collect();
         let phase = self.phase;
         let mut improved = false;
         for (g, f) in self.population.iter().zip(&self.fitness) {
@@ -391,7 +417,11 @@ impl<'t> GaRun<'t> {
     }
 
     fn crossover(&mut self, a: usize, b: usize) -> Vec<usize> {
-        let mut pool: Vec<usize> = self.population[a].iter().chain(&self.population[b]).copied().collect();
+        let mut pool: Vec<usize> = self.population[a]
+            .iter()
+            .chain(&self.population[b])
+            .copied()
+            .collect();
         pool.sort_unstable();
         pool.dedup();
         // Draw n genes from the pool without replacement.
@@ -487,7 +517,11 @@ impl<'t> GaRun<'t> {
             for d in [-4i64, -3, -2, -1, 1, 2, 3, 4] {
                 for k in 0..=n {
                     let mut c = g.clone();
-                    let members: Vec<usize> = if k == n { (0..n).collect() } else { vec![k, (k + 1) % n] };
+                    let members: Vec<usize> = if k == n {
+                        (0..n).collect()
+                    } else {
+                        vec![k, (k + 1) % n]
+                    };
                     for &m in &members {
                         c[m] = (c[m] as i64 + d).rem_euclid(size as i64) as usize;
                     }
@@ -522,16 +556,32 @@ impl<'t> GaRun<'t> {
 
     /// The current generation as a report.
     pub fn report(&self) -> GenerationReport {
-        let with_closure: Vec<f64> = self.fitness.iter().filter(|f| f.closure_breaks == 0).map(|f| f.margin).collect();
-        let mean = if with_closure.is_empty() { f64::NAN } else { with_closure.iter().sum::<f64>() / with_closure.len() as f64 };
-        let best_margin = with_closure.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let with_closure: Vec<f64> = self
+            .fitness
+            .iter()
+            .filter(|f| f.closure_breaks == 0)
+            .map(|f| f.margin)
+            .collect();
+        let mean = if with_closure.is_empty() {
+            f64::NAN
+        } else {
+            with_closure.iter().sum::<f64>() / with_closure.len() as f64
+        };
+        let best_margin = with_closure
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
         let mut distinct = self.population.clone();
         distinct.sort();
         distinct.dedup();
         let best_scatter = match self.phase {
             Phase::MaxMargin => self.best.1.scatter,
             Phase::MinScatter { threshold } => {
-                if self.best.1.feasible(threshold) { self.best.1.scatter } else { f64::NAN }
+                if self.best.1.feasible(threshold) {
+                    self.best.1.scatter
+                } else {
+                    f64::NAN
+                }
             }
         };
         GenerationReport {
@@ -555,11 +605,26 @@ impl<'t> GaRun<'t> {
             let r = self.step();
             rec.generation(&r);
         }
-        let (best, fitness, generations, found_at) = (self.best.0.clone(), self.best.1, self.generation, self.found_at);
+        let (best, fitness, generations, found_at) = (
+            self.best.0.clone(),
+            self.best.1,
+            self.generation,
+            self.found_at,
+        );
         if self.since_improvement >= term.stagnation {
-            GaOutcome::Converged { best, fitness, generations, found_at }
+            GaOutcome::Converged {
+                best,
+                fitness,
+                generations,
+                found_at,
+            }
         } else {
-            GaOutcome::MaxGenerations { best, fitness, generations, found_at }
+            GaOutcome::MaxGenerations {
+                best,
+                fitness,
+                generations,
+                found_at,
+            }
         }
     }
 
@@ -568,7 +633,12 @@ impl<'t> GaRun<'t> {
         GaSnapshot {
             generation: self.generation,
             phase: self.phase,
-            population: self.population.iter().cloned().zip(self.fitness.iter().copied()).collect(),
+            population: self
+                .population
+                .iter()
+                .cloned()
+                .zip(self.fitness.iter().copied())
+                .collect(),
             best: self.best.clone(),
         }
     }
@@ -606,16 +676,39 @@ impl Ga {
     /// A GA solver seeded with `params.seed`.
     pub fn new(params: GaParams) -> Self {
         let rng = Rng::new(params.seed);
-        Self { params, rng, carry: None, generations: 0, stats: GaStats::default() }
+        Self {
+            params,
+            rng,
+            carry: None,
+            generations: 0,
+            stats: GaStats::default(),
+        }
     }
 
     fn termination(&self) -> Termination {
-        Termination { max_generations: self.params.generations, stagnation: self.params.stagnation }
+        Termination {
+            max_generations: self.params.generations,
+            stagnation: self.params.stagnation,
+        }
     }
 
-    fn phase_run<'t>(&mut self, table: &'t PairTable, n: usize, phase: Phase, kind: ScatterKind) -> GaRun<'t> {
+    fn phase_run<'t>(
+        &mut self,
+        table: &'t PairTable,
+        n: usize,
+        phase: Phase,
+        kind: ScatterKind,
+    ) -> GaRun<'t> {
         let initial = self.carry.take().filter(|(m, _)| *m == n).map(|(_, p)| p);
-        let mut run = GaRun::new(table, n, phase, kind, &self.params, self.rng.clone(), initial);
+        let mut run = GaRun::new(
+            table,
+            n,
+            phase,
+            kind,
+            &self.params,
+            self.rng.clone(),
+            initial,
+        );
         run.index_offset = self.generations;
         run
     }
@@ -632,16 +725,26 @@ impl SetSearch for Ga {
         "ga"
     }
 
-    fn max_margin(&mut self, table: &PairTable, n: usize, rec: &mut dyn Recorder) -> Option<MaxMargin> {
+    fn max_margin(
+        &mut self,
+        table: &PairTable,
+        n: usize,
+        rec: &mut dyn Recorder,
+    ) -> Option<MaxMargin> {
         if n < 3 || n > table.len() {
             return None;
         }
         let mut run = self.phase_run(table, n, Phase::MaxMargin, ScatterKind::Perimeter);
         let out = run.run(self.termination(), rec);
-        self.stats.max_phase.push((n, out.found_at(), run.generation));
+        self.stats
+            .max_phase
+            .push((n, out.found_at(), run.generation));
         self.finish(run, n);
         let (best, f) = out.best();
-        (f.closure_breaks == 0).then(|| MaxMargin { fingers: best.to_vec(), margin: f.margin })
+        (f.closure_breaks == 0).then(|| MaxMargin {
+            fingers: best.to_vec(),
+            margin: f.margin,
+        })
     }
 
     fn min_scatter(
@@ -656,6 +759,10 @@ impl SetSearch for Ga {
         let out = run.run(self.termination(), rec);
         self.finish(run, n);
         let (best, f) = out.best();
-        f.feasible(threshold).then(|| MinScatter { fingers: best.to_vec(), margin: f.margin, scatter: f.scatter })
+        f.feasible(threshold).then(|| MinScatter {
+            fingers: best.to_vec(),
+            margin: f.margin,
+            scatter: f.scatter,
+        })
     }
 }

@@ -44,7 +44,12 @@ pub trait SetSearch {
     fn name(&self) -> &'static str;
 
     /// The closure set of `n` fingers with the largest breaking margin, if any set has closure.
-    fn max_margin(&mut self, table: &PairTable, n: usize, rec: &mut dyn Recorder) -> Option<MaxMargin>;
+    fn max_margin(
+        &mut self,
+        table: &PairTable,
+        n: usize,
+        rec: &mut dyn Recorder,
+    ) -> Option<MaxMargin>;
 
     /// The closure set of `n` fingers whose every neighbour slack exceeds `threshold` with the
     /// least scatter (ties: larger margin, then lexicographic order).
@@ -112,7 +117,13 @@ impl SolverKind {
 /// (compared on the table's tie grid, [`PairTable::scatter_key`]), then larger margin; equal
 /// values keep the incumbent.
 #[inline]
-pub(crate) fn better(t: &PairTable, scatter: f64, margin: f64, best_scatter: f64, best_margin: f64) -> bool {
+pub(crate) fn better(
+    t: &PairTable,
+    scatter: f64,
+    margin: f64,
+    best_scatter: f64,
+    best_margin: f64,
+) -> bool {
     let (a, b) = (t.scatter_key(scatter), t.scatter_key(best_scatter));
     a < b || (a == b && margin > best_margin)
 }
