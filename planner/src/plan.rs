@@ -360,17 +360,51 @@ pub fn make_solver(kind: SolverKind, pivots: usize, params: &PlanParams) -> Box<
     }
 }
 
-/// Plans `shape` with `params`, reporting every stage to `rec`.
-pub fn plan_with_recorder(
+/// The stages before the search: boundary cloud, convexification, pivots, difference body and
+/// pair table, each reported to `rec` and timed into `timing`.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// Boundary cloud.
+    pub cloud: BoundaryCloud,
+    /// Convexification.
+    pub convexified: Convexified,
+    /// Pivots on the hull.
+    pub pivots: Pivots,
+    /// `hull ⊕ −hull ⊕ B(2r)`.
+    pub difference_body: RoundedConvex,
+    /// Pair table.
+    pub table: PairTable,
+}
+
+impl Prepared {
+    /// Algorithm 1's parameters for `params`.
+    pub fn et_params(params: &PlanParams) -> EtParams {
+        EtParams {
+            min_fingers: params.min_fingers,
+            max_fingers: params.max_fingers,
+            tau: params.tau.clone(),
+            scatter: params.scatter,
+        }
+    }
+
+    /// What the τ rule needs to know about this object.
+    pub fn tau_context(&self, shape: &Shape) -> TauContext {
+        TauContext {
+            boundary_length: self.cloud.length(),
+            hull_perimeter: self.convexified.hull.perimeter(),
+            units: shape.units.clone(),
+        }
+    }
+}
+
+/// Runs the stages before the search (parameters must be validated).
+pub fn prepare(
     shape: &Shape,
     params: &PlanParams,
     rec: &mut dyn Recorder,
-) -> Result<PlanReport, PlanError> {
-    params.validate(shape)?;
-    let t0 = Instant::now();
+    timing: &mut Timing,
+) -> Prepared {
     let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
-    let mut timing = Timing::default();
-
     let t = Instant::now();
     let cloud = BoundaryCloud::of_shape(shape, &params.boundary);
     timing.boundary = ms(t);
@@ -397,21 +431,39 @@ pub fn plan_with_recorder(
     let table = PairTable::new(&difference_body, &pivots, hull.perimeter());
     timing.cspace = ms(t);
     rec.cspace(&difference_body);
+    Prepared {
+        cloud,
+        convexified,
+        pivots,
+        difference_body,
+        table,
+    }
+}
+
+/// Plans `shape` with `params`, reporting every stage to `rec`.
+pub fn plan_with_recorder(
+    shape: &Shape,
+    params: &PlanParams,
+    rec: &mut dyn Recorder,
+) -> Result<PlanReport, PlanError> {
+    params.validate(shape)?;
+    let t0 = Instant::now();
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    let mut timing = Timing::default();
+    let prep = prepare(shape, params, rec, &mut timing);
+    let ctx = prep.tau_context(shape);
+    let Prepared {
+        cloud,
+        convexified,
+        pivots,
+        difference_body,
+        table,
+    } = prep;
 
     let t = Instant::now();
     let solver_kind = params.solver.resolve(params.pivots);
     let mut solver = make_solver(solver_kind, params.pivots, params);
-    let et = EtParams {
-        min_fingers: params.min_fingers,
-        max_fingers: params.max_fingers,
-        tau: params.tau.clone(),
-        scatter: params.scatter,
-    };
-    let ctx = TauContext {
-        boundary_length: cloud.length(),
-        hull_perimeter: hull.perimeter(),
-        units: shape.units.clone(),
-    };
+    let et = Prepared::et_params(params);
     let (attempts, selection) = et_planning(&table, &et, &ctx, solver.as_mut(), rec)?;
     timing.search = ms(t);
 

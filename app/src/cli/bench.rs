@@ -9,12 +9,10 @@
 
 use super::common::PlanFlags;
 use super::{CliError, CliResult, EXIT_FAILURE, EXIT_OK};
-use caging_planner::boundary::BoundaryCloud;
 use caging_planner::cspace::PairTable;
 use caging_planner::etplanning::{et_planning, EtParams, Selection};
 use caging_planner::input::{load_shape, Shape};
-use caging_planner::pivots::resample_pivots;
-use caging_planner::plan::{convexify, first_vertex, PlanParams};
+use caging_planner::plan::{prepare, PlanParams, Prepared, Timing};
 use caging_planner::search::exact::Exact;
 use caging_planner::search::exhaustive::Exhaustive;
 use caging_planner::search::ga::{Ga, GaParams};
@@ -130,47 +128,29 @@ fn bench_shape(
     exhaustive: bool,
 ) -> Result<Row, CliError> {
     params.validate(shape).map_err(CliError::input)?;
-    let cloud = BoundaryCloud::of_shape(shape, &params.boundary);
-    let conv = convexify(shape, &cloud, &params.convexify);
-    let hull = &conv.hull;
-    let pivots = resample_pivots(
-        hull,
-        first_vertex(shape),
-        params.pivots,
-        params.finger_radius,
-    );
-    let d = hull.difference_body().grown(2.0 * params.finger_radius);
-    let table = PairTable::new(&d, &pivots, hull.perimeter());
-    let et = EtParams {
-        min_fingers: params.min_fingers,
-        max_fingers: params.max_fingers,
-        tau: params.tau.clone(),
-        scatter: params.scatter,
-    };
-    let ctx = TauContext {
-        boundary_length: cloud.length(),
-        hull_perimeter: hull.perimeter(),
-        units: shape.units.clone(),
-    };
+    let prep = prepare(shape, params, &mut (), &mut Timing::default());
+    let table = &prep.table;
+    let et = Prepared::et_params(params);
+    let ctx = prep.tau_context(shape);
     let ga_params = GaParams {
         seed: params.seed,
         ..params.ga.clone()
     };
     let exh = if exhaustive {
-        Some(run_solver(&table, &et, &ctx, &mut Exhaustive)?)
+        Some(run_solver(table, &et, &ctx, &mut Exhaustive)?)
     } else {
         None
     };
-    let exact = run_solver(&table, &et, &ctx, &mut Exact)?;
-    let ga = run_solver(&table, &et, &ctx, &mut Ga::new(ga_params.clone()))?;
+    let exact = run_solver(table, &et, &ctx, &mut Exact)?;
+    let ga = run_solver(table, &et, &ctx, &mut Ga::new(ga_params.clone()))?;
     let agree = exh.as_ref().map(|x| {
         x.margin.map(f64::to_bits) == exact.margin.map(f64::to_bits)
             && x.scatter.map(f64::to_bits) == exact.scatter.map(f64::to_bits)
             && fingers.iter().all(|&n| {
-                let a = caging_planner::search::exhaustive::max_margin(&table, n)
+                let a = caging_planner::search::exhaustive::max_margin(table, n)
                     .map(|m| m.margin.to_bits());
-                let b = caging_planner::search::exact::max_margin(&table, n)
-                    .map(|m| m.margin.to_bits());
+                let b =
+                    caging_planner::search::exact::max_margin(table, n).map(|m| m.margin.to_bits());
                 a == b
             })
     });
@@ -178,9 +158,9 @@ fn bench_shape(
         .iter()
         .filter(|&&n| n >= 3 && n <= table.len())
         .map(|&n| {
-            let best = caging_planner::search::exact::max_margin(&table, n).map(|m| m.margin);
+            let best = caging_planner::search::exact::max_margin(table, n).map(|m| m.margin);
             let mut g = Ga::new(ga_params.clone());
-            let got = g.max_margin(&table, n, &mut ()).map(|m| m.margin);
+            let got = g.max_margin(table, n, &mut ()).map(|m| m.margin);
             let (_, found_at, generations) = g.stats.max_phase.last().copied().unwrap_or((n, 0, 0));
             let ratio = match (best, got) {
                 (Some(b), Some(x)) if b > 0.0 => Some(x / b),
