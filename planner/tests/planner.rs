@@ -312,7 +312,8 @@ fn moving_pivot_zero_by_whole_steps_shifts_the_plan() {
     let mut b: Vec<usize> = r.plan().unwrap().fingers.iter().map(|f| f.pivot).collect();
     a.sort_unstable();
     b.sort_unstable();
-    let _ = (a, b); // sets may differ among equal-value ties of the symmetric square
+    // The tie rule (equal scatter → larger margin) makes the choice unique: the midpoints.
+    assert_eq!(a, b, "the same fingers, shifted by 5 pivots");
 }
 
 #[test]
