@@ -112,24 +112,6 @@ fn replay_error(e: ReplayError) -> CliError {
     }
 }
 
-/// How much larger than the replay defaults' 0.1 m metre-scale object `shape` is, in its units.
-fn length_scale(shape: &Shape) -> f64 {
-    match shape.units.as_str() {
-        "m" => 1.0,
-        "cm" => 100.0,
-        "mm" => 1000.0,
-        _ => {
-            let outer = shape.outer_polygon(8);
-            let (mut lo, mut hi) = (outer[0], outer[0]);
-            for p in &outer {
-                lo = lo.inf(p);
-                hi = hi.sup(p);
-            }
-            (hi - lo).max() / 0.1
-        }
-    }
-}
-
 fn parse_error(text: &str, scale: f64) -> Result<PerceptionError, CliError> {
     if text == "table2" {
         let e = PerceptionError::table2();
@@ -213,7 +195,7 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1"));
     }
-    let scale = length_scale(&shape);
+    let scale = caging_planner::replay::length_scale(&shape);
     let mut params = ReplayParams::default().scaled(scale);
     if a.flags.finger_radius > 0.0 {
         params.finger_radius = a.flags.finger_radius;

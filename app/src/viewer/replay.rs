@@ -70,27 +70,9 @@ impl ReplayRun {
     }
 }
 
-/// Object size relative to the replay defaults' 0.1 m (metric units map exactly).
-pub fn length_scale(shape: &Shape) -> f64 {
-    match shape.units.as_str() {
-        "m" => 1.0,
-        "cm" => 100.0,
-        "mm" => 1000.0,
-        _ => {
-            let outer = shape.outer_polygon(8);
-            let (mut lo, mut hi) = (outer[0], outer[0]);
-            for p in &outer {
-                lo = lo.inf(p);
-                hi = hi.sup(p);
-            }
-            (hi - lo).max() / 0.1
-        }
-    }
-}
-
 /// The replay parameters of `controls` for `shape`.
 pub fn replay_params(shape: &Shape, plan_radius: f64, c: &ReplayControls) -> ReplayParams {
-    let k = length_scale(shape);
+    let k = caging_planner::replay::length_scale(shape);
     let mut p = ReplayParams::default().scaled(k);
     if plan_radius > 0.0 {
         p.finger_radius = plan_radius;

@@ -562,3 +562,23 @@ pub(crate) fn hulls_disjoint(a: &[Vec2], b: &[Vec2]) -> bool {
     };
     separated_along(&ha) || separated_along(&hb)
 }
+
+/// How much larger than the replay defaults' 0.1 m metre-scale object `shape` is, in its units
+/// (metric units map exactly; other units by the outline's bounding box), for
+/// [`ReplayParams::scaled`].
+pub fn length_scale(shape: &Shape) -> f64 {
+    match shape.units.as_str() {
+        "m" => 1.0,
+        "cm" => 100.0,
+        "mm" => 1000.0,
+        _ => {
+            let outer = shape.outer_polygon(8);
+            let (mut lo, mut hi) = (outer[0], outer[0]);
+            for p in &outer {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+            (hi - lo).max() / 0.1
+        }
+    }
+}
