@@ -204,6 +204,7 @@ fn fmt_opt(x: Option<f64>) -> String {
 }
 
 /// Runs `caging bench`.
+#[allow(clippy::write_literal)] // the header's literals line up with the rows' format string
 pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     let dirs = if args.dirs.is_empty() {
         vec![PathBuf::from("assets/shapes")]

@@ -52,7 +52,7 @@ pub fn max_margin(table: &PairTable, n: usize) -> Option<MaxMargin> {
         set[0] = first;
         max_rec(table, n, 1, f64::INFINITY, &mut set, &mut best);
     }
-    (!best.1.is_empty()).then(|| MaxMargin {
+    (!best.1.is_empty()).then_some(MaxMargin {
         fingers: best.1,
         margin: best.0,
     })
@@ -154,6 +154,9 @@ pub fn candidates(
     out
 }
 
+/// A candidate visitor: `(set, margin, scatter, bound)`; it may lower the bound to prune.
+type Visitor<'v> = dyn FnMut(&[usize], f64, f64, &mut f64) + 'v;
+
 /// Calls `visit(set, margin, scatter, bound)` for every candidate set in lexicographic order
 /// whose partial scatter stays below `*bound` (the visitor may lower the bound to prune).
 fn for_each_candidate(
@@ -161,7 +164,7 @@ fn for_each_candidate(
     n: usize,
     threshold: f64,
     kind: ScatterKind,
-    visit: &mut dyn FnMut(&[usize], f64, f64, &mut f64),
+    visit: &mut Visitor<'_>,
 ) {
     let size = table.len();
     if n < 3 || n > size {
@@ -188,7 +191,7 @@ struct Ctx<'a> {
     n: usize,
     threshold: f64,
     kind: ScatterKind,
-    visit: &'a mut dyn FnMut(&[usize], f64, f64, &mut f64),
+    visit: &'a mut Visitor<'a>,
     bound: &'a mut f64,
 }
 
