@@ -114,12 +114,13 @@ fn bad_parameters_are_exit_code_2() {
     let (code, _, err) = run(&["plan", "polygon", "--solver", "magic"]);
     assert_eq!(code, 2);
     assert!(err.contains("--solver magic"), "{err}");
-    let (code, _, err) = run(&["plan", "assets/shapes/fa_mug.json", "--tau-rule", "paper"]);
+    // A glyph in `em` has no sensor resolution for the paper's pixel threshold.
+    let mug = asset("assets/shapes/fa_mug.json");
+    let (code, _, err) = run(&["plan", &mug, "--tau-rule", "paper"]);
     assert_eq!(code, 2);
-    assert!(
-        err.contains("px-per-unit") || err.contains("cannot read"),
-        "{err}"
-    );
+    assert!(err.contains("--px-per-unit"), "{err}");
+    let (code, _, err) = run(&["plan", &mug, "--tau-rule", "paper", "--px-per-unit", "0.5"]);
+    assert!(code == 0 || code == 3, "{err}");
 }
 
 fn asset(rel: &str) -> String {

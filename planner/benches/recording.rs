@@ -16,7 +16,7 @@ use caging_planner::etplanning::Attempt;
 use caging_planner::hull::RoundedConvex;
 use caging_planner::input::{builtin, Shape};
 use caging_planner::pivots::Pivots;
-use caging_planner::plan::{plan, plan_with_recorder, Convexified, PlanGeometry, PlanParams};
+use caging_planner::plan::{plan, plan_with_recorder, Convexified, PlanParams, PlanReport};
 use caging_planner::record::Recorder;
 use caging_planner::recording::RrdRecorder;
 use caging_planner::search::ga::{GaParams, GenerationReport};
@@ -49,7 +49,7 @@ struct Events {
     cspace: Option<RoundedConvex>,
     generations: Vec<GenerationReport>,
     attempts: Vec<Attempt>,
-    plan: Option<(PlanGeometry, String)>,
+    plan: Option<PlanReport>,
 }
 
 impl Recorder for Events {
@@ -71,8 +71,8 @@ impl Recorder for Events {
     fn attempt(&mut self, a: &Attempt) {
         self.attempts.push(a.clone());
     }
-    fn plan(&mut self, p: &PlanGeometry, s: &str) {
-        self.plan = Some((p.clone(), s.to_string()));
+    fn outcome(&mut self, r: &PlanReport) {
+        self.plan = Some(r.clone());
     }
 }
 
@@ -89,8 +89,7 @@ impl Events {
         for a in &self.attempts {
             rec.attempt(a);
         }
-        let (p, s) = self.plan.as_ref().unwrap();
-        rec.plan(p, s);
+        rec.outcome(self.plan.as_ref().unwrap());
     }
 }
 

@@ -142,9 +142,9 @@ pub fn et_planning(
         }
         attempt.millis = start.elapsed().as_secs_f64() * 1e3;
         rec.attempt(&attempt);
-        let accepted = attempt.chosen.clone().filter(|_| attempt.accepted);
+        let chosen = attempt.chosen.clone();
         attempts.push(attempt);
-        if let Some(chosen) = accepted {
+        if let Some(chosen) = chosen {
             let index = attempts.len() - 1;
             return Ok((
                 attempts,

@@ -515,10 +515,6 @@ pub fn plan_with_recorder(
         outcome,
         timing,
     };
-    let summary = crate::report::summary_markdown(&report);
-    match report.geometry() {
-        Some(g) => rec.plan(&g, &summary),
-        None => rec.no_cage(&summary),
-    }
+    rec.outcome(&report);
     Ok(report)
 }

@@ -11,7 +11,7 @@ use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::kernel::Vec2;
 use crate::pivots::Pivots;
-use crate::plan::{Convexified, PlanGeometry};
+use crate::plan::{Convexified, PlanReport};
 use crate::search::ga::GenerationReport;
 
 /// Pipeline stages, in order; the `stage` timeline of the recordings counts them.
@@ -95,10 +95,10 @@ pub trait Recorder {
     fn generation(&mut self, _report: &GenerationReport) {}
     /// One attempt of Algorithm 1.
     fn attempt(&mut self, _attempt: &Attempt) {}
-    /// The chosen plan with its CC regions and breaking segments, and a markdown summary.
-    fn plan(&mut self, _plan: &PlanGeometry, _summary_markdown: &str) {}
-    /// No cage was found (markdown explanation).
-    fn no_cage(&mut self, _summary_markdown: &str) {}
+    /// The finished plan (or the reason there is none). Sinks that draw it derive what they
+    /// need ([`PlanReport::geometry`], [`crate::report::summary_markdown`]), so a recorder that
+    /// ignores it costs the planner nothing.
+    fn outcome(&mut self, _report: &PlanReport) {}
     /// One replay frame.
     fn replay_frame(&mut self, _frame: &ReplayFrame) {}
     /// The replay's verdict.
@@ -135,13 +135,9 @@ impl Recorder for Tee<'_> {
         self.0.attempt(a);
         self.1.attempt(a);
     }
-    fn plan(&mut self, p: &PlanGeometry, s: &str) {
-        self.0.plan(p, s);
-        self.1.plan(p, s);
-    }
-    fn no_cage(&mut self, s: &str) {
-        self.0.no_cage(s);
-        self.1.no_cage(s);
+    fn outcome(&mut self, r: &PlanReport) {
+        self.0.outcome(r);
+        self.1.outcome(r);
     }
     fn replay_frame(&mut self, f: &ReplayFrame) {
         self.0.replay_frame(f);

@@ -48,10 +48,7 @@ pub(super) fn parse_shape_json(path: &Path, text: &str) -> Result<Shape, InputEr
             .get("radius")
             .and_then(Value::as_f64)
             .ok_or_else(|| format("`circle` needs a numeric `radius`".into()))?;
-        let mut shape =
-            Shape::circle(&name, &units, center, radius).map_err(|e| rename(e, path))?;
-        shape.name = name;
-        return Ok(shape);
+        return Shape::circle(&name, &units, center, radius).map_err(|e| rename(e, path));
     }
     if let Some(outer) = obj.get("outer") {
         let outer = ring(outer).map_err(|m| format(format!("`outer`: {m}")))?;

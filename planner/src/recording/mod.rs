@@ -27,7 +27,7 @@ use crate::etplanning::Attempt;
 use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::pivots::Pivots;
-use crate::plan::{Convexified, PlanGeometry};
+use crate::plan::{Convexified, PlanReport};
 use crate::record::{Recorder, ReplayFrame};
 use crate::search::ga::GenerationReport;
 use rerun::{RecordingStream, RecordingStreamBuilder};
@@ -231,11 +231,12 @@ impl Recorder for RrdRecorder {
     fn attempt(&mut self, attempt: &Attempt) {
         self.logger.attempt(attempt);
     }
-    fn plan(&mut self, plan: &PlanGeometry, summary_markdown: &str) {
-        self.logger.plan(plan, summary_markdown);
-    }
-    fn no_cage(&mut self, summary_markdown: &str) {
-        self.logger.no_cage(summary_markdown);
+    fn outcome(&mut self, report: &PlanReport) {
+        let summary = crate::report::summary_markdown(report);
+        match report.geometry() {
+            Some(g) => self.logger.plan(&g, &summary),
+            None => self.logger.no_cage(&summary),
+        }
     }
     fn replay_frame(&mut self, frame: &ReplayFrame) {
         self.logger.replay_frame(frame);
