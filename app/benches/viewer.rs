@@ -102,7 +102,7 @@ fn app_frame(c: &mut Criterion) {
         .with_size(egui::vec2(1360.0, 860.0))
         .build_eframe(|_cc| app);
     h.run_steps(3);
-    assert_eq!(h.state().session.shape.name, "wobbly");
+    assert_eq!(h.state().session.shape.name(), "wobbly");
     c.bench_function("app_frame_2000_points_all_layers", |b| b.iter(|| h.step()));
 }
 

@@ -47,7 +47,7 @@ fn default_shape_shows_the_plan_margin() {
     let h = harness(ViewStage::Plan, false);
     let m = expected_margin();
     h.get_by_label_contains(&format!("plan margin b = {m:.6} m"));
-    assert_eq!(h.state().session.shape.name, "polygon");
+    assert_eq!(h.state().session.shape.name(), "polygon");
 }
 
 #[test]
@@ -274,7 +274,7 @@ fn a_bad_file_shows_its_error_and_keeps_the_shape() {
     h.run_steps(3);
     h.get_by_label_contains("could not open broken.json");
     assert_eq!(
-        h.state().session.shape.name,
+        h.state().session.shape.name(),
         "polygon",
         "the last good shape stays"
     );

@@ -10,7 +10,7 @@
 use caging_planner::cspace::PairTable;
 use caging_planner::input::builtin;
 use caging_planner::pivots::resample_pivots;
-use caging_planner::plan::{first_vertex, plan, PlanParams};
+use caging_planner::plan::{plan, PlanParams};
 use caging_planner::search::ga::{Ga, GaParams};
 use caging_planner::search::{exact, SetSearch, SolverKind};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -21,7 +21,7 @@ fn table(pivots: usize) -> PairTable {
     let hull = caging_planner::hull::RoundedConvex::polygon(caging_planner::hull::convex_hull(
         &shape.outer_polygon(96),
     ));
-    let p = resample_pivots(&hull, first_vertex(&shape), pivots, 0.0);
+    let p = resample_pivots(&hull, shape.first_vertex(), pivots, 0.0);
     PairTable::new(&hull.difference_body(), &p, hull.perimeter())
 }
 

@@ -56,7 +56,7 @@ pub struct BoundaryCloud {
 impl BoundaryCloud {
     /// The cloud of a validated shape.
     pub fn of_shape(shape: &Shape, params: &BoundaryParams) -> Self {
-        match &shape.outline {
+        match shape.outline() {
             Outline::Circle { center, .. } => {
                 let points = shape.outer_polygon(params.circle_vertices);
                 let normals = points.iter().map(|p| (p - center).normalize()).collect();

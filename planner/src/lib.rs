@@ -38,5 +38,6 @@ pub mod report;
 pub mod rng;
 pub mod search;
 pub mod tau;
+pub mod units;
 
 pub use kernel::Vec2;

@@ -120,7 +120,7 @@ impl PlanParams {
             ));
         }
         self.ga.validate().map_err(PlanError::Params)?;
-        self.tau.validate(&shape.units)?;
+        self.tau.validate(shape.units())?;
         Ok(())
     }
 }
@@ -304,7 +304,7 @@ pub fn plan(shape: &Shape, params: &PlanParams) -> Result<PlanReport, PlanError>
 
 /// Convexifies the boundary: simplification, hull and solidity.
 pub fn convexify(shape: &Shape, cloud: &BoundaryCloud, params: &ConvexifyParams) -> Convexified {
-    match &shape.outline {
+    match shape.outline() {
         Outline::Circle { center, radius } => Convexified {
             simplified: cloud.points.clone(),
             hull: RoundedConvex::disc(*center, *radius),
@@ -340,13 +340,6 @@ fn bbox_diagonal(points: &[Vec2]) -> f64 {
     (hi - lo).norm()
 }
 
-/// The first input vertex (pivot 0 is placed at its projection onto the hull).
-pub fn first_vertex(shape: &Shape) -> Vec2 {
-    match &shape.outline {
-        Outline::Polygon { outer, .. } => outer[0],
-        Outline::Circle { center, radius } => center + Vec2::new(*radius, 0.0),
-    }
-}
 
 /// A solver instance for `kind` (resolved for `pivots`).
 pub fn make_solver(kind: SolverKind, pivots: usize, params: &PlanParams) -> Box<dyn SetSearch> {
@@ -392,7 +385,7 @@ impl Prepared {
         TauContext {
             boundary_length: self.cloud.length(),
             hull_perimeter: self.convexified.hull.perimeter(),
-            units: shape.units.clone(),
+            units: shape.units().clone(),
         }
     }
 }
@@ -419,7 +412,7 @@ pub fn prepare(
     let hull = &convexified.hull;
     let pivots = resample_pivots(
         hull,
-        first_vertex(shape),
+        shape.first_vertex(),
         params.pivots,
         params.finger_radius,
     );

@@ -73,8 +73,8 @@ pub fn plan_json(r: &PlanReport) -> Value {
     let mut out = json!({
         "schema": PLAN_SCHEMA,
         "shape": {
-            "name": r.shape.name,
-            "units": r.shape.units,
+            "name": r.shape.name(),
+            "units": r.shape.units(),
             "convex": r.convexified.convex,
             "solidity": r.convexified.solidity,
             "boundary_points": r.cloud.len(),
@@ -108,10 +108,10 @@ pub fn plan_json(r: &PlanReport) -> Value {
 
 /// A markdown summary of the plan (the recordings' `plan/summary`, the viewer's text).
 pub fn summary_markdown(r: &PlanReport) -> String {
-    let u = &r.shape.units;
+    let u = &r.shape.units();
     let mut s = format!(
         "# Plan of `{}`\n\n{} pivots, solver `{}`, {} target (solidity {:.3})\n\n",
-        r.shape.name,
+        r.shape.name(),
         r.pivots.len(),
         r.solver.name(),
         if r.convexified.convex {
@@ -153,10 +153,10 @@ pub fn summary_markdown(r: &PlanReport) -> String {
 
 /// The human-readable table `caging plan` prints.
 pub fn plan_table(r: &PlanReport) -> String {
-    let u = &r.shape.units;
+    let u = &r.shape.units();
     let mut s = format!(
         "shape      {} ({} boundary points, {}, solidity {:.3}, units {u})\n",
-        r.shape.name,
+        r.shape.name(),
         r.cloud.len(),
         if r.convexified.convex {
             "convex"

@@ -9,6 +9,7 @@
 //! - [`TauRule::Relative`], the default, scale-free: `τ_n = max(α · gmax_n, f · P)` with `P` the
 //!   perimeter of the planning hull, so the same object gives the same plan in any unit.
 
+use crate::units::Units;
 use serde::{Deserialize, Serialize};
 
 /// The paper's absolute threshold in squared pixels: `20 · L_px / 48`.
@@ -16,17 +17,6 @@ pub fn paper_tau_abs_px2(boundary_length_px: f64) -> f64 {
     20.0 * boundary_length_px / 48.0
 }
 
-/// Default sensor resolution assumed for the paper rule, by unit: a Kinect (`fx = 525 px`)
-/// seeing the object from 1 m gives 525 px/m.
-pub fn default_px_per_unit(units: &str) -> Option<f64> {
-    match units {
-        "px" => Some(1.0),
-        "m" => Some(525.0),
-        "cm" => Some(5.25),
-        "mm" => Some(0.525),
-        _ => None,
-    }
-}
 
 /// How τ is computed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,7 +33,7 @@ pub enum TauRule {
     },
     /// The paper's preset, exactly (squared pixel margins).
     Paper {
-        /// Sensor resolution; `None` takes [`default_px_per_unit`] of the shape's units.
+        /// Sensor resolution; `None` takes [`Units::default_px_per_unit`](crate::units::Units::default_px_per_unit).
         px_per_unit: Option<f64>,
     },
 }
@@ -65,7 +55,7 @@ pub struct TauContext {
     /// Perimeter of the planning hull, in shape units.
     pub hull_perimeter: f64,
     /// The shape's units.
-    pub units: String,
+    pub units: Units,
 }
 
 /// The threshold of one attempt.
@@ -92,7 +82,7 @@ pub enum TauError {
 
 impl TauRule {
     /// Resolution in px per unit the paper rule uses for `units` (`None` for the default rule).
-    pub fn px_per_unit(&self, units: &str) -> Result<Option<f64>, TauError> {
+    pub fn px_per_unit(&self, units: &Units) -> Result<Option<f64>, TauError> {
         match self {
             TauRule::Relative { .. } => Ok(None),
             TauRule::Paper {
@@ -101,14 +91,15 @@ impl TauRule {
             TauRule::Paper {
                 px_per_unit: Some(p),
             } => Err(TauError::Bad(format!("px per unit {p}"))),
-            TauRule::Paper { px_per_unit: None } => default_px_per_unit(units)
+            TauRule::Paper { px_per_unit: None } => units
+                .default_px_per_unit()
                 .map(Some)
                 .ok_or_else(|| TauError::NeedsResolution(units.to_string())),
         }
     }
 
     /// Checks the parameters against the shape before planning.
-    pub fn validate(&self, units: &str) -> Result<(), TauError> {
+    pub fn validate(&self, units: &Units) -> Result<(), TauError> {
         if let TauRule::Relative {
             alpha,
             min_fraction,
@@ -170,7 +161,7 @@ mod tests {
         let ctx = TauContext {
             boundary_length: 1107.0,
             hull_perimeter: 1107.0,
-            units: "px".into(),
+            units: Units::pixels(),
         };
         let t = TauRule::Paper { px_per_unit: None }
             .threshold(21.0, &ctx)
@@ -186,7 +177,11 @@ mod tests {
 
     #[test]
     fn metric_paper_rule_needs_a_resolution() {
-        assert!(TauRule::Paper { px_per_unit: None }.validate("em").is_err());
-        assert!(TauRule::Paper { px_per_unit: None }.validate("m").is_ok());
+        assert!(TauRule::Paper { px_per_unit: None }
+            .validate(&Units::new("em"))
+            .is_err());
+        assert!(TauRule::Paper { px_per_unit: None }
+            .validate(&Units::metres())
+            .is_ok());
     }
 }

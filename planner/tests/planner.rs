@@ -223,7 +223,7 @@ fn finger_radius_adds_twice_the_radius_to_slack_of_offset_centres() {
 
 fn transformed(shape: &Shape, f: impl Fn(Vec2) -> Vec2) -> Shape {
     let pts: Vec<Vec2> = shape.outer_polygon(96).into_iter().map(f).collect();
-    Shape::polygon(&shape.name, &shape.units, pts).unwrap()
+    Shape::polygon(shape.name(), shape.units().as_str(), pts).unwrap()
 }
 
 fn assert_equivalent(a: &PlanReport, b: &PlanReport, scale: f64, what: &str) {

@@ -52,20 +52,20 @@ fn omega_zero_without_error_immobilises_every_table2_target() {
         assert!(
             matches!(r.outcome, ReplayOutcome::Immobilised { .. }),
             "{}: {}",
-            shape.name,
+            shape.name(),
             r.outcome
         );
         assert!(
             r.outcome.displacement() < 1e-3,
             "{}: {}",
-            shape.name,
+            shape.name(),
             r.outcome
         );
         assert!(r.in_contact.iter().all(|&c| c));
         assert!(
             r.shifted_fingers.is_empty(),
             "{}: fingers start at contact, not inside",
-            shape.name
+            shape.name()
         );
     }
 }
@@ -78,7 +78,7 @@ fn small_omega_contracts_onto_the_object_and_immobilises_it() {
         assert!(
             matches!(r.outcome, ReplayOutcome::Immobilised { .. }),
             "{}: {}",
-            shape.name,
+            shape.name(),
             r.outcome
         );
         let b = report.plan().unwrap().margin;
@@ -89,7 +89,7 @@ fn small_omega_contracts_onto_the_object_and_immobilises_it() {
             assert!(
                 (r.fingers_final[k] - (f.contact + f.normal * 0.01)).norm() < 2e-3,
                 "{}: finger {k}",
-                shape.name
+                shape.name()
             );
         }
     }

@@ -176,7 +176,7 @@ fn bench_shape(
         })
         .collect();
     Ok(Row {
-        name: shape.name.clone(),
+        name: shape.name().to_string(),
         pivots: table.len(),
         exhaustive: exh,
         exact,

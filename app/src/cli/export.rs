@@ -107,7 +107,7 @@ pub fn run(a: ExportArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult
         let bytes = std::fs::metadata(&path)?.len();
         let margin = report.plan().map_or_else(
             || "no cage".to_string(),
-            |p| format!("margin {:.6} {}", p.margin, shape.units),
+            |p| format!("margin {:.6} {}", p.margin, shape.units()),
         );
         writeln!(
             out,

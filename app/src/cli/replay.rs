@@ -6,7 +6,7 @@ use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::input::Shape;
 use caging_planner::plan::plan_with_recorder;
 use caging_planner::replay::experiment::{
-    resolution, table2, units_per_cm, ResolutionParams, ResolutionRow, Table2Params, Table2Row,
+    resolution, table2, ResolutionParams, ResolutionRow, Table2Params, Table2Row,
     Tally, PAPER_TABLE2,
 };
 use caging_planner::replay::{
@@ -251,7 +251,7 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
     if a.json {
         let v = json!({
             "schema": "caging.replay/1",
-            "shape": {"name": shape.name, "units": shape.units},
+            "shape": {"name": shape.name(), "units": shape.units()},
             "fingers": setup.fingers.len(),
             "margin": setup.margin,
             "params": {
@@ -277,19 +277,19 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
     writeln!(
         out,
         "{}: {} fingers, b = {:.5} {u}; ω = {} (fingers start {:.5} {u} out), finger radius {} {u}",
-        shape.name,
+        shape.name(),
         setup.fingers.len(),
         setup.margin,
         params.omega,
         params.omega * setup.margin,
         params.finger_radius,
-        u = shape.units
+        u = shape.units()
     )?;
     writeln!(
         out,
         "perception error ≤ {} {}, {:.2}°, {:.1} %; probes: {} while holding, {} while contracting",
         e.max_translation,
-        shape.units,
+        shape.units(),
         e.max_rotation.to_degrees(),
         100.0 * e.max_scale,
         params.probes.hold_probes,
@@ -419,20 +419,20 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
 }
 
 fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionParams) -> String {
-    let per_cm = units_per_cm(&shape.units).unwrap_or(1.0);
+    let per_cm = shape.units().per_cm().unwrap_or(1.0);
     let outer = shape.outer_polygon(8);
     let width = outer.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
         - outer.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
     let mut s = format!(
         "resolution: {} ({:.1} cm wide), {} trials per resolution at seeded sub-pixel offsets; plan on the traced mask, replay on the true outline (ω = {}, probes {} + {}, finger radius {} {})\n",
-        shape.name,
+        shape.name(),
         width / per_cm,
         params.trials,
         params.replay.omega,
         params.replay.probes.hold_probes,
         params.replay.probes.contract_probes,
         params.replay.finger_radius,
-        shape.units
+        shape.units()
     );
     s.push_str(&format!(
         "{:>7}{:>11}{:>12}{:>12}{:>9}{:>10}{:>13}{:>9}{:>9}\n",
@@ -467,10 +467,10 @@ fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionPar
 /// Runs `caging resolution`.
 pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&a.shape)?;
-    let Some(per_cm) = units_per_cm(&shape.units) else {
+    let Some(per_cm) = shape.units().per_cm() else {
         return Err(CliError::input(format!(
             "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            a.shape, shape.units
+            a.shape, shape.units()
         )));
     };
     if a.trials == 0 || a.px_per_cm.is_empty() {
@@ -501,7 +501,7 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
     if a.json {
         let v = json!({
             "schema": "caging.resolution/1",
-            "shape": {"name": shape.name, "units": shape.units},
+            "shape": {"name": shape.name(), "units": shape.units()},
             "omega": a.omega,
             "rows": rows.iter().map(|r| json!({
                 "px_per_cm": r.px_per_cm,

@@ -373,7 +373,7 @@ impl ViewerApp {
         };
         let path = std::env::temp_dir().join(format!(
             "caging-{}-{}.rrd",
-            self.session.shape.name,
+            self.session.shape.name(),
             std::process::id()
         ));
         match export::export_recording(
@@ -521,7 +521,7 @@ impl ViewerApp {
                     ui.separator();
                     panels::layers_panel(ui, &mut self.settings);
                     ui.separator();
-                    let stem = self.session.shape.name.clone();
+                    let stem = self.session.shape.name().to_string();
                     panels::export_panel(
                         ui,
                         &mut self.export_folder,

@@ -507,7 +507,7 @@ fn paint_population(painter: &Painter, t: &ToScreen, session: &Session) {
 
 fn hover_text(t: &ToScreen, session: &Session, settings: &Settings, pos: Pos2) -> Option<String> {
     let a = session.analysis.as_ref()?;
-    let u = &session.shape.units;
+    let u = &session.shape.units();
     if settings.stage >= ViewStage::Plan && settings.layers.fingers {
         if let (Some(k), Some(f)) = (nearest_finger(t, session, pos), session.fingers.as_ref()) {
             let n = f.len();
@@ -556,7 +556,7 @@ fn paint_tooltip(painter: &Painter, pos: Pos2, text: &str) {
 fn paint_legend(painter: &Painter, rect: Rect, session: &Session, settings: &Settings) {
     let text = format!(
         "{} · stage {} ({}/{})",
-        session.shape.name,
+        session.shape.name(),
         settings.stage.name(),
         settings.stage.index() + 1,
         ViewStage::ALL.len()

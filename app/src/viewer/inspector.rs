@@ -54,7 +54,7 @@ pub fn inspector(
         return;
     };
     let r = &a.report;
-    let u = &r.shape.units;
+    let u = &r.shape.units();
     match stage {
         ViewStage::Boundary => {
             ui.label(format!(
@@ -302,7 +302,7 @@ fn plan_summary(ui: &mut Ui, session: &Session) {
         return;
     };
     let r = &a.report;
-    let u = &r.shape.units;
+    let u = &r.shape.units();
     match &r.outcome {
         PlanOutcome::Caged(p) => {
             ui.label(RichText::new(format!("plan margin b = {:.6} {u}", p.margin)).strong());
@@ -326,7 +326,7 @@ fn teaching(ui: &mut Ui, session: &Session, commands: &mut Vec<Command>) {
     let Some(f) = session.fingers.as_ref() else {
         return;
     };
-    let u = &session.shape.units;
+    let u = &session.shape.units();
     ui.strong("Shown fingers");
     ui.label(match f.source {
         FingerSource::Plan => "the plan's fingers (drag one to move it)".to_string(),

@@ -1,114 +1,130 @@
 //! The JSON shape formats: outline (`outer`/`holes`), circle, and the Shape Structure Dataset.
 
-use super::{validate_ring, InputError, Outline, Shape};
+use super::{InputError, Shape};
 use crate::kernel::Vec2;
 use serde_json::Value;
 use std::path::Path;
 
 pub(super) fn parse_shape_json(path: &Path, text: &str) -> Result<Shape, InputError> {
-    // Python's `json` writes NaN and infinities as bare tokens; read them as such so that
-    // validation can say which point is not finite instead of "malformed JSON".
-    let value: Value = serde_json::from_str(text)
+    let value = parse_value(path, text)?;
+    let obj = value
+        .as_object()
+        .ok_or_else(|| format_error(path, "the top level must be a JSON object".into()))?;
+    let header = Header::of(path, obj);
+    if let Some(circle) = obj.get("circle") {
+        parse_circle(path, &header, circle)
+    } else if let Some(outer) = obj.get("outer") {
+        parse_outline(path, &header, outer, obj.get("holes"))
+    } else if let Some(points) = obj.get("points") {
+        parse_dataset(path, &header, points)
+    } else {
+        Err(format_error(
+            path,
+            "expected an `outer` ring, a `circle`, or dataset `points`".into(),
+        ))
+    }
+}
+
+/// Well-formed JSON, reading Python's bare `NaN` and infinities as such so that validation can
+/// say which point is not finite instead of "malformed JSON".
+fn parse_value(path: &Path, text: &str) -> Result<Value, InputError> {
+    serde_json::from_str(text)
         .or_else(|e| serde_json::from_str(&quote_nonfinite_tokens(text)).map_err(|_| e))
         .map_err(|e| InputError::Json {
             path: path.to_path_buf(),
             line: e.line(),
             column: e.column(),
             message: e.to_string(),
-        })?;
-    let format = |message: String| InputError::Format {
+        })
+}
+
+fn format_error(path: &Path, message: String) -> InputError {
+    InputError::Format {
         path: path.to_path_buf(),
         message,
-    };
-    let obj = value
-        .as_object()
-        .ok_or_else(|| format("the top level must be a JSON object".into()))?;
-    let stem = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("shape")
-        .to_string();
-    let name = obj
-        .get("name")
-        .and_then(Value::as_str)
-        .map(str::to_string)
-        .unwrap_or(stem);
-    let units = obj
-        .get("units")
-        .and_then(Value::as_str)
-        .unwrap_or("unit")
-        .to_string();
+    }
+}
 
-    if let Some(circle) = obj.get("circle") {
-        let center = circle
-            .get("center")
-            .ok_or_else(|| format("`circle` needs a `center`".into()))
-            .and_then(|c| point(c).map_err(|m| format(format!("circle centre: {m}"))))?;
-        let radius = circle
-            .get("radius")
-            .and_then(Value::as_f64)
-            .ok_or_else(|| format("`circle` needs a numeric `radius`".into()))?;
-        return Shape::circle(&name, &units, center, radius).map_err(|e| rename(e, path));
-    }
-    if let Some(outer) = obj.get("outer") {
-        let outer = ring(outer).map_err(|m| format(format!("`outer`: {m}")))?;
-        let outer = validate_ring(path, &outer)?;
-        let mut holes = Vec::new();
-        if let Some(hs) = obj.get("holes") {
-            let hs = hs
-                .as_array()
-                .ok_or_else(|| format("`holes` must be an array of rings".into()))?;
-            for (k, h) in hs.iter().enumerate() {
-                let h = ring(h).map_err(|m| format(format!("hole {k}: {m}")))?;
-                let mut h = validate_ring(path, &h)?;
-                // Holes run clockwise (the interior of the object is on their left).
-                h = super::validate::reversed_keep_first(h);
-                holes.push(h);
-            }
+/// The name (default: the file stem) and units (default `unit`) every format may carry.
+struct Header {
+    name: String,
+    units: String,
+}
+
+impl Header {
+    fn of(path: &Path, obj: &serde_json::Map<String, Value>) -> Self {
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("shape");
+        let text = |key: &str, default: &str| {
+            obj.get(key)
+                .and_then(Value::as_str)
+                .unwrap_or(default)
+                .to_string()
+        };
+        Self {
+            name: text("name", stem),
+            units: text("units", "unit"),
         }
-        return Ok(Shape {
-            name,
-            units,
-            outline: Outline::Polygon {
-                outer,
-                holes,
-                traced: false,
-            },
-        });
     }
-    if let Some(points) = obj.get("points") {
-        // The 2D Shape Structure Dataset: {"points": [{"x", "y"}, …]}, unit square.
-        let arr = points
+}
+
+/// `{"circle": {"center": [x, y], "radius": r}}`.
+fn parse_circle(path: &Path, h: &Header, circle: &Value) -> Result<Shape, InputError> {
+    let center = circle
+        .get("center")
+        .ok_or_else(|| format_error(path, "`circle` needs a `center`".into()))
+        .and_then(|c| {
+            point(c).map_err(|m| format_error(path, format!("circle centre: {m}")))
+        })?;
+    let radius = circle
+        .get("radius")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| format_error(path, "`circle` needs a numeric `radius`".into()))?;
+    Shape::circle(&h.name, &h.units, center, radius).map_err(|e| rename(e, path))
+}
+
+/// `{"outer": [[x, y], …], "holes": [[[x, y], …], …]}`.
+fn parse_outline(
+    path: &Path,
+    h: &Header,
+    outer: &Value,
+    holes: Option<&Value>,
+) -> Result<Shape, InputError> {
+    let outer = ring(outer).map_err(|m| format_error(path, format!("`outer`: {m}")))?;
+    let mut rings = Vec::new();
+    if let Some(hs) = holes {
+        let hs = hs
             .as_array()
-            .ok_or_else(|| format("`points` must be an array".into()))?;
-        let mut pts = Vec::with_capacity(arr.len());
-        for (i, p) in arr.iter().enumerate() {
-            let x = p.get("x").and_then(Value::as_f64);
-            let y = p.get("y").and_then(Value::as_f64);
-            match (x, y) {
-                (Some(x), Some(y)) => pts.push(Vec2::new(x, y)),
-                _ => return Err(format(format!("point {i} needs numeric `x` and `y`"))),
+            .ok_or_else(|| format_error(path, "`holes` must be an array of rings".into()))?;
+        for (k, hole) in hs.iter().enumerate() {
+            rings.push(ring(hole).map_err(|m| format_error(path, format!("hole {k}: {m}")))?);
+        }
+    }
+    Shape::polygon_from(path, &h.name, &h.units, &outer, &rings, false)
+}
+
+/// The 2D Shape Structure Dataset: `{"points": [{"x", "y"}, …]}`, unit square.
+fn parse_dataset(path: &Path, h: &Header, points: &Value) -> Result<Shape, InputError> {
+    let arr = points
+        .as_array()
+        .ok_or_else(|| format_error(path, "`points` must be an array".into()))?;
+    let mut pts = Vec::with_capacity(arr.len());
+    for (i, p) in arr.iter().enumerate() {
+        let x = p.get("x").and_then(Value::as_f64);
+        let y = p.get("y").and_then(Value::as_f64);
+        match (x, y) {
+            (Some(x), Some(y)) => pts.push(Vec2::new(x, y)),
+            _ => {
+                return Err(format_error(
+                    path,
+                    format!("point {i} needs numeric `x` and `y`"),
+                ))
             }
         }
-        let outer = validate_ring(path, &pts)?;
-        let units = obj
-            .get("units")
-            .and_then(Value::as_str)
-            .unwrap_or("unit")
-            .to_string();
-        return Ok(Shape {
-            name,
-            units,
-            outline: Outline::Polygon {
-                outer,
-                holes: Vec::new(),
-                traced: false,
-            },
-        });
     }
-    Err(format(
-        "expected an `outer` ring, a `circle`, or dataset `points`".into(),
-    ))
+    Shape::polygon_from(path, &h.name, &h.units, &pts, &[], false)
 }
 
 fn rename(e: InputError, path: &Path) -> InputError {
@@ -205,16 +221,16 @@ mod tests {
             r#"{"name":"sq","units":"m","outer":[[0,0],[0,1],[1,1],[1,0]]}"#,
         )
         .unwrap();
-        assert_eq!(s.name, "sq");
+        assert_eq!(s.name(), "sq");
         assert!(s.area() > 0.0);
         let c = parse_shape_json(p, r#"{"circle":{"center":[1,2],"radius":3}}"#).unwrap();
-        assert!(matches!(c.outline, Outline::Circle { radius, .. } if radius == 3.0));
+        assert!(matches!(c.outline(), crate::input::Outline::Circle { radius, .. } if *radius == 3.0));
         let d = parse_shape_json(
             p,
             r#"{"points":[{"x":0,"y":0},{"x":1,"y":0},{"x":0,"y":1}]}"#,
         )
         .unwrap();
-        assert_eq!(d.name, "t");
+        assert_eq!(d.name(), "t");
     }
 
     #[test]

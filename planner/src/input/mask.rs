@@ -6,7 +6,7 @@
 //! hull is exactly the hull of the component's pixel squares. Coordinates are pixels with the
 //! y axis pointing up (`y = height − row`), so the image is not mirrored.
 
-use super::{validate_ring, InputError, Outline, Shape};
+use super::{InputError, Shape};
 use crate::kernel::Vec2;
 use std::path::Path;
 
@@ -120,16 +120,7 @@ pub fn shape_from_mask(
         )));
     }
     let contour = trace_outer_contour(mask, &labels, best as u32 + 1);
-    let outer = validate_ring(path, &contour)?;
-    Ok(Shape {
-        name: name.to_string(),
-        units: "px".into(),
-        outline: Outline::Polygon {
-            outer,
-            holes: Vec::new(),
-            traced: true,
-        },
-    })
+    Shape::polygon_from(path, name, "px", &contour, &[], true)
 }
 
 /// 4-connected component labels (0 = background, k ≥ 1 = component k) and component sizes.
@@ -212,6 +203,7 @@ fn trace_outer_contour(mask: &Mask, labels: &[u32], label: u32) -> Vec<Vec2> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::input::Outline;
 
     fn mask_from(rows: &[&str]) -> Mask {
         Mask {
@@ -228,7 +220,7 @@ mod tests {
     fn a_rectangle_traces_to_its_pixel_outline() {
         let m = mask_from(&["......", ".####.", ".####.", "......"]);
         let s = shape_from_mask(Path::new("m.png"), "m", &m, &MaskParams::default()).unwrap();
-        let Outline::Polygon { outer, .. } = &s.outline else {
+        let Outline::Polygon { outer, .. } = s.outline() else {
             panic!()
         };
         assert_eq!(

@@ -10,6 +10,7 @@ pub mod mask;
 mod validate;
 
 pub use error::{InputError, Problem};
+pub use crate::units::Units;
 pub use validate::validate_ring;
 
 use crate::kernel::Vec2;
@@ -37,27 +38,59 @@ pub enum Outline {
 }
 
 /// A validated object, ready for planning.
+///
+/// Valid by construction: the fields are private and every constructor validates, so an
+/// algorithm holding a `Shape` never sees a ring with fewer than three points, NaNs, zero area
+/// or a self-intersection.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
-    /// Display name (from the file or the built-in table).
-    pub name: String,
-    /// Length unit of the coordinates (`m`, `px`, `em`, `unit`, …).
-    pub units: String,
-    /// The outline.
-    pub outline: Outline,
+    name: String,
+    units: Units,
+    outline: Outline,
 }
 
 impl Shape {
     /// A polygon shape from CCW or CW vertices, validated (the name is used in errors).
     pub fn polygon(name: &str, units: &str, points: Vec<Vec2>) -> Result<Self, InputError> {
-        let outer = validate_ring(Path::new(name), &points)?;
+        Self::polygon_with_holes(name, units, points, Vec::new())
+    }
+
+    /// A polygon with holes (either orientation each), validated; `name` names it in errors.
+    pub fn polygon_with_holes(
+        name: &str,
+        units: &str,
+        outer: Vec<Vec2>,
+        holes: Vec<Vec<Vec2>>,
+    ) -> Result<Self, InputError> {
+        Self::polygon_from(Path::new(name), name, units, &outer, &holes, false)
+    }
+
+    /// An outline traced from pixels (normals then come from K-curvature), validated.
+    pub fn traced(name: &str, units: &str, points: Vec<Vec2>) -> Result<Self, InputError> {
+        Self::polygon_from(Path::new(name), name, units, &points, &[], true)
+    }
+
+    /// The general polygon constructor: errors name `origin` (the file the points came from).
+    pub(crate) fn polygon_from(
+        origin: &Path,
+        name: &str,
+        units: &str,
+        outer: &[Vec2],
+        holes: &[Vec<Vec2>],
+        traced: bool,
+    ) -> Result<Self, InputError> {
+        let outer = validate_ring(origin, outer)?;
+        let holes = holes
+            .iter()
+            .map(|h| validate_ring(origin, h).map(validate::reversed_keep_first))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             name: name.to_string(),
-            units: units.to_string(),
+            units: Units::new(units),
             outline: Outline::Polygon {
                 outer,
-                holes: Vec::new(),
-                traced: false,
+                holes,
+                traced,
             },
         })
     }
@@ -72,9 +105,63 @@ impl Shape {
         }
         Ok(Self {
             name: name.to_string(),
-            units: units.to_string(),
+            units: Units::new(units),
             outline: Outline::Circle { center, radius },
         })
+    }
+
+    /// Display name (from the file or the built-in table).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Length unit of the coordinates.
+    pub fn units(&self) -> &Units {
+        &self.units
+    }
+
+    /// The validated outline.
+    pub fn outline(&self) -> &Outline {
+        &self.outline
+    }
+
+    /// The same shape under another name.
+    pub fn renamed(mut self, name: &str) -> Self {
+        self.name = name.to_string();
+        self
+    }
+
+    /// The shape with every point mapped by `f` (a similarity: rotation, translation, uniform
+    /// scale, reflection), validated again. A circle maps its centre and scales its radius by
+    /// `scale`.
+    pub fn mapped(&self, f: impl Fn(Vec2) -> Vec2, scale: f64) -> Result<Self, InputError> {
+        match &self.outline {
+            Outline::Polygon {
+                outer,
+                holes,
+                traced,
+            } => {
+                let outer: Vec<Vec2> = outer.iter().map(|&p| f(p)).collect();
+                let holes: Vec<Vec<Vec2>> = holes
+                    .iter()
+                    .map(|h| h.iter().map(|&p| f(p)).collect())
+                    .collect();
+                Self::polygon_from(
+                    Path::new(&self.name),
+                    &self.name,
+                    self.units.as_str(),
+                    &outer,
+                    &holes,
+                    *traced,
+                )
+            }
+            Outline::Circle { center, radius } => Self::circle(
+                &self.name,
+                self.units.as_str(),
+                f(*center),
+                radius * scale.abs(),
+            ),
+        }
     }
 
     /// The outer boundary as a polygon (a circle is sampled with `circle_vertices` vertices,
@@ -82,9 +169,9 @@ impl Shape {
     pub fn outer_polygon(&self, circle_vertices: usize) -> Vec<Vec2> {
         match &self.outline {
             Outline::Polygon { outer, .. } => outer.clone(),
-            Outline::Circle { center, radius } => (0..circle_vertices)
+            Outline::Circle { center, radius } => (0..circle_vertices.max(3))
                 .map(|k| {
-                    let t = std::f64::consts::TAU * k as f64 / circle_vertices as f64;
+                    let t = std::f64::consts::TAU * k as f64 / circle_vertices.max(3) as f64;
                     center + Vec2::new(t.cos(), t.sin()) * *radius
                 })
                 .collect(),
@@ -104,6 +191,15 @@ impl Shape {
         match &self.outline {
             Outline::Polygon { outer, .. } => crate::kernel::signed_area(outer),
             Outline::Circle { radius, .. } => std::f64::consts::PI * radius * radius,
+        }
+    }
+
+    /// The first input vertex (pivot 0 is placed at its projection onto the hull; a circle's
+    /// is at angle 0).
+    pub fn first_vertex(&self) -> Vec2 {
+        match &self.outline {
+            Outline::Polygon { outer, .. } => outer[0],
+            Outline::Circle { center, radius } => center + Vec2::new(*radius, 0.0),
         }
     }
 }

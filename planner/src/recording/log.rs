@@ -175,8 +175,8 @@ impl Logger {
     }
 
     pub(crate) fn boundary(&mut self, shape: &Shape, cloud: &BoundaryCloud) {
-        self.units = shape.units.clone();
-        let outer = match &shape.outline {
+        self.units = shape.units().clone();
+        let outer = match shape.outline() {
             Outline::Polygon { outer, .. } => outer.clone(),
             Outline::Circle { .. } => shape.outer_polygon(cloud.len().max(3)),
         };
@@ -211,10 +211,10 @@ impl Logger {
             TextLogLevel::INFO,
             format!(
                 "boundary of `{}`: {} points, length {:.6} {}, normals {:?}",
-                shape.name,
+                shape.name(),
                 cloud.len(),
                 cloud.length(),
-                shape.units,
+                shape.units(),
                 cloud.estimate
             ),
         );

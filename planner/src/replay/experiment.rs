@@ -159,7 +159,7 @@ pub fn table2_on(targets: &[Shape], params: &Table2Params) -> Result<Vec<Table2R
     let mut setups = Vec::new();
     for shape in targets {
         let report = plan(shape, &plan_params).map_err(|e| ReplayError::Plan {
-            shape: shape.name.clone(),
+            shape: shape.name().to_string(),
             reason: e.to_string(),
         })?;
         setups.push(ReplaySetup::from_report(&report)?);
@@ -191,7 +191,7 @@ pub fn table2_on(targets: &[Shape], params: &Table2Params) -> Result<Vec<Table2R
             cells.push(Table2Cell { omega, tally });
         }
         rows.push(Table2Row {
-            target: shape.name.clone(),
+            target: shape.name().to_string(),
             margin: setup.margin,
             fingers: setup.fingers.len(),
             cells,
@@ -248,15 +248,6 @@ pub struct ResolutionRow {
     pub tally: Tally,
 }
 
-/// Shape units per centimetre, for metric units.
-pub fn units_per_cm(units: &str) -> Option<f64> {
-    match units {
-        "m" => Some(0.01),
-        "cm" => Some(1.0),
-        "mm" => Some(10.0),
-        _ => None,
-    }
-}
 
 /// What one resolution trial produced: boundary points, margin (shape units), outcome.
 type ResolutionTrial = (usize, Option<f64>, Option<ReplayOutcome>);
@@ -267,10 +258,10 @@ pub fn resolution(
     params: &ResolutionParams,
 ) -> Result<Vec<ResolutionRow>, ReplayError> {
     params.replay.validate()?;
-    let per_cm = units_per_cm(&shape.units).ok_or_else(|| {
+    let per_cm = shape.units().per_cm().ok_or_else(|| {
         ReplayError::Params(format!(
             "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            shape.name, shape.units
+            shape.name(), shape.units()
         ))
     })?;
     for &r in &params.px_per_cm {
@@ -329,8 +320,8 @@ fn resolution_trial(
         )));
     };
     let Ok(traced) = shape_from_mask(
-        Path::new(&shape.name),
-        &shape.name,
+        Path::new(&shape.name()),
+        &shape.name(),
         &mask,
         &MaskParams {
             min_component_pixels: 1,

@@ -567,11 +567,9 @@ pub(crate) fn hulls_disjoint(a: &[Vec2], b: &[Vec2]) -> bool {
 /// (metric units map exactly; other units by the outline's bounding box), for
 /// [`ReplayParams::scaled`].
 pub fn length_scale(shape: &Shape) -> f64 {
-    match shape.units.as_str() {
-        "m" => 1.0,
-        "cm" => 100.0,
-        "mm" => 1000.0,
-        _ => {
+    match shape.units().metres_per_unit() {
+        Some(metres) => 1.0 / metres,
+        None => {
             let outer = shape.outer_polygon(8);
             let (mut lo, mut hi) = (outer[0], outer[0]);
             for p in &outer {

@@ -83,7 +83,7 @@ pub fn rasterise(
 
 /// Whether `p` lies inside the shape (outer boundary, minus holes).
 pub fn contains(shape: &Shape, p: Vec2) -> bool {
-    match &shape.outline {
+    match shape.outline() {
         Outline::Circle { center, radius } => (p - center).norm_squared() < radius * radius,
         Outline::Polygon { outer, holes, .. } => {
             inside_ring(outer, p) && !holes.iter().any(|h| inside_ring(h, p))

@@ -64,17 +64,17 @@ fn polygon_centroid(p: &[Vec2]) -> Vec2 {
 
 fn object_model(shape: &Shape, scale: f64) -> Result<ObjectModel, ReplayError> {
     let fail = |reason: &str| ReplayError::Collider {
-        shape: shape.name.clone(),
+        shape: shape.name().to_string(),
         reason: reason.to_string(),
     };
     let k = 1.0 + scale;
     let outline = shape.outer_polygon(CIRCLE_FRAME_VERTICES);
-    let centroid = match &shape.outline {
+    let centroid = match shape.outline() {
         Outline::Circle { center, .. } => *center,
         Outline::Polygon { outer, .. } => polygon_centroid(outer),
     };
     let local_outline: Vec<Vec2> = outline.iter().map(|p| (p - centroid) * k).collect();
-    let collider = match &shape.outline {
+    let collider = match shape.outline() {
         Outline::Circle { radius, .. } => SharedShape::ball(radius * k),
         Outline::Polygon { .. } => {
             let pts: Vec<RVec> = local_outline.iter().map(|&p| rv(p)).collect();
