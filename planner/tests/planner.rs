@@ -13,6 +13,8 @@ use caging_planner::search::{exact, exhaustive, SolverKind};
 use caging_planner::Vec2;
 use std::f64::consts::{PI, TAU};
 
+mod golden;
+
 fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
 }
