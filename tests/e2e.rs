@@ -8,8 +8,8 @@ mod cli;
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, Output, TempDir};
 use caging_planner::plan::{plan_with_recorder, PlanParams};
-use caging_planner::record::{Recorder, Stage};
-use caging_planner::recording::{finger_color, RrdRecorder};
+use caging_planner::recorder::{Recorder, Stage};
+use caging_planner::rrd::{finger_color, RrdRecorder};
 use caging_planner::search::ga::GenerationReport;
 use caging_planner::search::SolverKind;
 use rerun::dataframe::external::arrow::array::Array as _;
@@ -574,7 +574,7 @@ fn a_recording_is_at_its_final_path_only_when_complete() {
 #[test]
 fn replay_frames_are_recorded_on_sim_time() {
     use caging_planner::kernel::Vec2;
-    use caging_planner::record::ReplayFrame;
+    use caging_planner::recorder::ReplayFrame;
     let dir = TempDir::new("replay");
     let path = dir.join("replay.rrd");
     let mut rec = RrdRecorder::create(&path, "caging_replay").unwrap();

@@ -51,14 +51,14 @@ fn plan_budget(c: &mut Criterion) {
 
 fn exact_1000(c: &mut Criterion) {
     let t = table(1000);
-    let best = exact::max_margin(&t, 4).unwrap();
+    let best = exact::max_margin(&t, 4, &()).unwrap().unwrap();
     assert!(best.margin > 0.0);
     let mut g = c.benchmark_group("exact");
     g.sample_size(10);
     g.bench_function("polygon_1000_n4", |bch| {
         bch.iter(|| {
-            let m = exact::max_margin(black_box(&t), 4).unwrap();
-            exact::min_scatter(&t, 4, 0.5 * m.margin).unwrap()
+            let m = exact::max_margin(black_box(&t), 4, &()).unwrap().unwrap();
+            exact::min_scatter(&t, 4, 0.5 * m.margin, &()).unwrap().unwrap()
         })
     });
     g.finish();
@@ -66,9 +66,10 @@ fn exact_1000(c: &mut Criterion) {
 
 fn ga_500(c: &mut Criterion) {
     let t = table(500);
-    let best = exact::max_margin(&t, 4).unwrap().margin;
-    let got = Ga::new(GaParams::default())
+    let best = exact::max_margin(&t, 4, &()).unwrap().unwrap().margin;
+    let got = Ga::new(GaParams::default(), 0)
         .max_margin(&t, 4, &mut ())
+        .unwrap()
         .unwrap()
         .margin;
     assert!(got >= 0.99 * best, "GA reached {got} of {best}");
@@ -76,8 +77,9 @@ fn ga_500(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("polygon_500_n4", |bch| {
         bch.iter(|| {
-            Ga::new(GaParams::default())
+            Ga::new(GaParams::default(), 0)
                 .max_margin(black_box(&t), 4, &mut ())
+                .unwrap()
                 .unwrap()
         })
     });

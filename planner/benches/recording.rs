@@ -16,9 +16,10 @@ use caging_planner::etplanning::Attempt;
 use caging_planner::hull::RoundedConvex;
 use caging_planner::input::{builtin, Shape};
 use caging_planner::pivots::Pivots;
-use caging_planner::plan::{plan, plan_with_recorder, Convexified, PlanParams, PlanReport};
-use caging_planner::record::Recorder;
-use caging_planner::recording::RrdRecorder;
+use caging_planner::convexify::Convexified;
+use caging_planner::plan::{plan, plan_with_recorder, PlanParams, PlanReport};
+use caging_planner::recorder::Recorder;
+use caging_planner::rrd::RrdRecorder;
 use caging_planner::search::ga::{GaParams, GenerationReport};
 use caging_planner::search::SolverKind;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -52,6 +53,18 @@ struct Events {
     plan: Option<PlanReport>,
 }
 
+impl caging_planner::search::SearchObserver for Events {
+    fn generation(&mut self, g: &GenerationReport) {
+        self.generations.push(g.clone());
+    }
+}
+
+impl caging_planner::etplanning::AttemptObserver for Events {
+    fn attempt(&mut self, a: &Attempt) {
+        self.attempts.push(a.clone());
+    }
+}
+
 impl Recorder for Events {
     fn boundary(&mut self, s: &Shape, c: &BoundaryCloud) {
         self.boundary = Some((s.clone(), c.clone()));
@@ -64,12 +77,6 @@ impl Recorder for Events {
     }
     fn cspace(&mut self, d: &RoundedConvex) {
         self.cspace = Some(d.clone());
-    }
-    fn generation(&mut self, g: &GenerationReport) {
-        self.generations.push(g.clone());
-    }
-    fn attempt(&mut self, a: &Attempt) {
-        self.attempts.push(a.clone());
     }
     fn outcome(&mut self, r: &PlanReport) {
         self.plan = Some(r.clone());

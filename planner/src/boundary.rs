@@ -8,7 +8,8 @@ use crate::input::{Outline, Shape};
 use crate::kernel::{edge_normal, Vec2};
 
 /// Parameters of the boundary cloud.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct BoundaryParams {
     /// Smaller K-curvature offset, in cloud points (default 3).
     pub k1: usize,
@@ -149,7 +150,7 @@ impl BoundaryCloud {
 pub fn bisector(a: Vec2, b: Vec2) -> Vec2 {
     let s = a + b;
     let len = s.norm();
-    if len > 1e-12 {
+    if len > crate::kernel::BISECTOR_MIN_NORM {
         s / len
     } else {
         a

@@ -4,10 +4,15 @@
 //! Planning always runs on the hull: for a convex target the hull is the object (up to pixel
 //! noise), and for a concave one Algorithm 1 plans on it first, as the paper does.
 
-use crate::kernel::{closest_on_segment, Vec2};
+use crate::boundary::BoundaryCloud;
+use crate::hull::{convex_hull, RoundedConvex};
+use crate::input::{Outline, Shape};
+use crate::kernel::{bbox_diagonal, closest_on_segment, Vec2};
+use serde::{Deserialize, Serialize};
 
 /// Parameters of convexification.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ConvexifyParams {
     /// Douglas–Peucker tolerance for traced (pixel) outlines, in pixels (default 1.0: removes
     /// the staircase of the pixel grid, keeps real corners).
@@ -25,6 +30,48 @@ impl Default for ConvexifyParams {
             traced_epsilon_px: 1.0,
             polygon_epsilon_rel: 0.0,
             min_solidity: 0.9,
+        }
+    }
+}
+
+/// The convexification stage's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Convexified {
+    /// The simplified boundary (Douglas–Peucker), CCW.
+    pub simplified: Vec<Vec2>,
+    /// The planning body: the hull of the simplified boundary (a disc for circles).
+    pub hull: RoundedConvex,
+    /// Object area / hull area.
+    pub solidity: f64,
+    /// Whether the target counts as convex (`solidity ≥ min_solidity`).
+    pub convex: bool,
+}
+
+/// Convexifies the boundary: simplification, hull and solidity.
+pub fn convexify(shape: &Shape, cloud: &BoundaryCloud, params: &ConvexifyParams) -> Convexified {
+    match shape.outline() {
+        Outline::Circle { center, radius } => Convexified {
+            simplified: cloud.points.clone(),
+            hull: RoundedConvex::disc(*center, *radius),
+            solidity: 1.0,
+            convex: true,
+        },
+        Outline::Polygon { traced, .. } => {
+            let eps = if *traced {
+                params.traced_epsilon_px
+            } else {
+                params.polygon_epsilon_rel * bbox_diagonal(&cloud.points)
+            };
+            let simplified = douglas_peucker_ring(&cloud.points, eps);
+            let core = convex_hull(&simplified);
+            let hull_area = crate::kernel::signed_area(&core);
+            let solidity = (shape.area() / hull_area).min(1.0);
+            Convexified {
+                simplified,
+                hull: RoundedConvex::polygon(core),
+                solidity,
+                convex: solidity >= params.min_solidity,
+            }
         }
     }
 }

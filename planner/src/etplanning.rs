@@ -12,8 +12,7 @@
 use crate::cspace::PairTable;
 use crate::kernel::MARGIN_REL_TOL;
 use crate::margin::ScatterKind;
-use crate::record::Recorder;
-use crate::search::{MaxMargin, MinScatter, SetSearch};
+use crate::search::{Cancelled, MaxMargin, MinScatter, SearchObserver, SetSearch};
 use crate::tau::{TauContext, TauError, TauRule, Threshold};
 use serde::Serialize;
 use std::time::Instant;
@@ -89,6 +88,26 @@ pub enum Selection {
     },
 }
 
+/// What Algorithm 1 reports while it runs: its attempts, and (as a [`SearchObserver`]) the
+/// searches' generations and cancellation. `()` observes nothing.
+pub trait AttemptObserver: SearchObserver {
+    /// One attempt of Algorithm 1, when it is decided.
+    fn attempt(&mut self, _attempt: &Attempt) {}
+}
+
+impl AttemptObserver for () {}
+
+/// Why Algorithm 1 stopped without a selection.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EtError {
+    /// The τ rule could not be applied.
+    #[error(transparent)]
+    Tau(#[from] TauError),
+    /// The observer cancelled the search.
+    #[error(transparent)]
+    Cancelled(#[from] Cancelled),
+}
+
 /// Parameters of Algorithm 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EtParams {
@@ -108,14 +127,14 @@ pub fn et_planning(
     params: &EtParams,
     ctx: &TauContext,
     solver: &mut dyn SetSearch,
-    rec: &mut dyn Recorder,
-) -> Result<(Vec<Attempt>, Selection), TauError> {
+    obs: &mut dyn AttemptObserver,
+) -> Result<(Vec<Attempt>, Selection), EtError> {
     let tol = MARGIN_REL_TOL * table.scale();
     let mut attempts = Vec::new();
     let mut best_overall: Option<(MaxMargin, Threshold)> = None;
     for n in params.min_fingers..=params.max_fingers {
         let start = Instant::now();
-        let max = solver.max_margin(table, n, rec);
+        let max = solver.max_margin(table, n, obs)?;
         let mut attempt = Attempt {
             fingers: n,
             global_max: max.as_ref().map(|m| m.margin),
@@ -129,7 +148,8 @@ pub fn et_planning(
             let threshold = params.tau.threshold(max.margin, ctx)?;
             attempt.threshold = Some(threshold);
             if max.margin > threshold.tau + tol {
-                let chosen = solver.min_scatter(table, n, threshold.tau + tol, params.scatter, rec);
+                let chosen =
+                    solver.min_scatter(table, n, threshold.tau + tol, params.scatter, obs)?;
                 attempt.accepted = chosen.is_some();
                 attempt.chosen = chosen;
             }
@@ -141,7 +161,7 @@ pub fn et_planning(
             }
         }
         attempt.millis = start.elapsed().as_secs_f64() * 1e3;
-        rec.attempt(&attempt);
+        obs.attempt(&attempt);
         let chosen = attempt.chosen.clone();
         attempts.push(attempt);
         if let Some(chosen) = chosen {

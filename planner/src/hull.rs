@@ -51,7 +51,7 @@ fn remove_collinear(mut ring: Vec<Vec2>) -> Vec<Vec2> {
         for i in 0..n {
             let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
             let scale = (c - a).norm().max((b - a).norm());
-            if orient2d(a, b, c) <= 1e-14 * scale * scale {
+            if orient2d(a, b, c) <= crate::kernel::COLLINEAR_REL_TOL * scale * scale {
                 ring.remove(i);
                 changed = true;
                 break;

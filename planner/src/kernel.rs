@@ -23,6 +23,38 @@ pub const MARGIN_REL_TOL: f64 = 1e-9;
 /// larger margin, the same way for every orientation of the input.
 pub const SCATTER_REL_TOL: f64 = 1e-11;
 
+/// Relative tolerance of the zero-area test: an outline whose area is at most
+/// `ZERO_AREA_REL_TOL · diagonal²` (bounding box) encloses nothing.
+pub const ZERO_AREA_REL_TOL: f64 = 1e-12;
+
+/// Relative tolerance of collinearity when a hull or Minkowski sum drops vertices: `b` lies on
+/// `ac` when `orient2d(a, b, c) ≤ COLLINEAR_REL_TOL · |ac|²`.
+pub const COLLINEAR_REL_TOL: f64 = 1e-14;
+
+/// Shortest sum of two unit normals that still has a direction: two normals this close to
+/// opposite have no bisector (the first one is kept).
+pub const BISECTOR_MIN_NORM: f64 = 1e-12;
+
+/// Relative tolerance of "this polygon is convex": its hull's area equals its own area to
+/// within `CONVEX_AREA_REL_TOL · area`.
+pub const CONVEX_AREA_REL_TOL: f64 = 1e-9;
+
+/// Absolute tolerance, in seconds, of the physics replay's schedule comparisons (a probe or a
+/// phase that starts "now" starts at this step despite the rounding of `t += dt`).
+pub const TIME_TOL: f64 = 1e-12;
+
+/// Relative tolerance of a finger's placement: a finger that stopped more than
+/// `PLACEMENT_REL_TOL · (1 + s)` short of its start was shifted by the object.
+pub const PLACEMENT_REL_TOL: f64 = 1e-12;
+
+/// Chord error of rounded outlines sampled for drawing and for the JSON report's `hull`,
+/// relative to the body's perimeter.
+pub const DRAW_SAMPLING_REL_ERROR: f64 = 1e-4;
+
+/// Chord error of the CC-region intersections clipped for drawing, relative to the difference
+/// body's perimeter (coarser: they are clipped polygons, drawn once per plan).
+pub const CC_SAMPLING_REL_ERROR: f64 = 1e-3;
+
 /// Angular tolerance (radians) of the closure test: a cyclic gap counts as `< π` only when it is
 /// below `π − ANGLE_TOL`, so that exactly opposite normals never make closure through rounding.
 pub const ANGLE_TOL: f64 = 1e-9;
@@ -71,6 +103,19 @@ pub fn signed_area(points: &[Vec2]) -> f64 {
         twice += cross(points[i], points[(i + 1) % n]);
     }
     0.5 * twice
+}
+
+/// Diagonal of the axis-aligned bounding box of `points` (0 for an empty slice).
+pub fn bbox_diagonal(points: &[Vec2]) -> f64 {
+    let Some(&first) = points.first() else {
+        return 0.0;
+    };
+    let (mut lo, mut hi) = (first, first);
+    for p in points {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    (hi - lo).norm()
 }
 
 /// Length of a closed polyline.

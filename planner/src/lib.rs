@@ -9,7 +9,9 @@
 //!
 //! Pipeline (DESIGN §1), one module per step:
 //! [`input`] → [`boundary`] → [`convexify`] → [`pivots`] → [`cspace`] (with [`hull`]) →
-//! [`search`] → [`etplanning`] → [`plan`], reported to a [`record::Recorder`].
+//! [`search`] → [`etplanning`] → [`plan`], reported to a [`recorder::Recorder`]. Parameters are
+//! in [`params`], results in [`outcome`]; [`report`] turns them into JSON and text, and the
+//! feature-gated `rrd` module writes Rerun recordings.
 //!
 //! ```
 //! use caging_planner::{input::builtin, plan::{plan, PlanParams}};
@@ -29,10 +31,12 @@ pub mod input;
 pub mod kernel;
 pub mod margin;
 pub mod pivots;
+pub mod outcome;
+pub mod params;
 pub mod plan;
-pub mod record;
+pub mod recorder;
 #[cfg(feature = "rerun")]
-pub mod recording;
+pub mod rrd;
 pub mod replay;
 pub mod report;
 pub mod rng;

@@ -12,9 +12,16 @@
 use crate::units::Units;
 use serde::{Deserialize, Serialize};
 
+/// The paper's absolute threshold factor: `τ_abs = 20 · step_px` in px² (its §3.2).
+pub const PAPER_TAU_ABS_STEPS: f64 = 20.0;
+/// The paper's pivot count, which fixes its step: `step_px = L_px / 48`.
+pub const PAPER_PIVOTS: f64 = 48.0;
+/// The paper's relative factor on *squared* margins: `τ² ≥ 0.25 · gmax²`.
+pub const PAPER_ALPHA_SQUARED: f64 = 0.25;
+
 /// The paper's absolute threshold in squared pixels: `20 · L_px / 48`.
 pub fn paper_tau_abs_px2(boundary_length_px: f64) -> f64 {
-    20.0 * boundary_length_px / 48.0
+    PAPER_TAU_ABS_STEPS * boundary_length_px / PAPER_PIVOTS
 }
 
 
@@ -73,11 +80,19 @@ pub struct Threshold {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TauError {
     /// The paper rule needs pixels per unit and the units say nothing about it.
-    #[error("the paper τ rule needs a sensor resolution for shapes in `{0}`: pass --px-per-unit")]
-    NeedsResolution(String),
-    /// A parameter is out of range.
-    #[error("bad τ parameter: {0}")]
-    Bad(String),
+    #[error(
+        "the paper τ rule needs a sensor resolution (pixels per unit) for shapes in `{0}`"
+    )]
+    NeedsResolution(Units),
+    /// The relative rule's `alpha` is outside `[0, 1)`.
+    #[error("τ alpha {0} must be in [0, 1)")]
+    Alpha(f64),
+    /// The relative rule's `min_fraction` is negative or not finite.
+    #[error("τ min_fraction {0} must be a finite number ≥ 0")]
+    MinFraction(f64),
+    /// The paper rule's resolution is not a positive number.
+    #[error("sensor resolution {0} px per unit must be a positive number")]
+    PxPerUnit(f64),
 }
 
 impl TauRule {
@@ -90,31 +105,39 @@ impl TauRule {
             } if p.is_finite() && *p > 0.0 => Ok(Some(*p)),
             TauRule::Paper {
                 px_per_unit: Some(p),
-            } => Err(TauError::Bad(format!("px per unit {p}"))),
+            } => Err(TauError::PxPerUnit(*p)),
             TauRule::Paper { px_per_unit: None } => units
                 .default_px_per_unit()
                 .map(Some)
-                .ok_or_else(|| TauError::NeedsResolution(units.to_string())),
+                .ok_or_else(|| TauError::NeedsResolution(units.clone())),
         }
     }
 
-    /// Checks the parameters against the shape before planning.
-    pub fn validate(&self, units: &Units) -> Result<(), TauError> {
-        if let TauRule::Relative {
-            alpha,
-            min_fraction,
-        } = self
-        {
-            if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) {
-                return Err(TauError::Bad(format!("alpha {alpha} must be in [0, 1)")));
+    /// Checks the rule's numbers (whatever the shape).
+    pub fn validate_numbers(&self) -> Result<(), TauError> {
+        match self {
+            TauRule::Relative { alpha, .. } if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) => {
+                Err(TauError::Alpha(*alpha))
             }
-            if !(min_fraction.is_finite() && *min_fraction >= 0.0) {
-                return Err(TauError::Bad(format!(
-                    "min_fraction {min_fraction} must be ≥ 0"
-                )));
+            TauRule::Relative { min_fraction, .. }
+                if !(min_fraction.is_finite() && *min_fraction >= 0.0) =>
+            {
+                Err(TauError::MinFraction(*min_fraction))
             }
+            TauRule::Paper {
+                px_per_unit: Some(p),
+            } if !(p.is_finite() && *p > 0.0) => Err(TauError::PxPerUnit(*p)),
+            _ => Ok(()),
         }
-        self.px_per_unit(units).map(|_| ())
+    }
+
+    /// Whether the rule can be applied to a shape in `units` (the paper rule needs a
+    /// resolution); the numbers themselves are checked by [`TauRule::validate_numbers`].
+    pub fn validate(&self, units: &Units) -> Result<(), TauError> {
+        match self {
+            TauRule::Paper { px_per_unit: None } => self.px_per_unit(units).map(|_| ()),
+            _ => Ok(()),
+        }
     }
 
     /// The threshold for an attempt whose best margin is `gmax`.
@@ -137,7 +160,7 @@ impl TauRule {
                     .expect("paper rule has a resolution");
                 let abs_px2 = paper_tau_abs_px2(ctx.boundary_length * ppu);
                 let g_px = gmax.max(0.0) * ppu;
-                let tau_px2 = (0.25 * g_px * g_px).max(abs_px2);
+                let tau_px2 = (PAPER_ALPHA_SQUARED * g_px * g_px).max(abs_px2);
                 Ok(Threshold {
                     tau: tau_px2.sqrt() / ppu,
                     tau_abs: abs_px2.sqrt() / ppu,
@@ -173,6 +196,19 @@ mod tests {
             .threshold(45.0, &ctx)
             .unwrap();
         assert_eq!(t4.tau_px2, Some(506.25));
+    }
+
+    #[test]
+    fn bad_numbers_are_typed() {
+        let r = TauRule::Relative {
+            alpha: 1.5,
+            min_fraction: 0.0,
+        };
+        assert_eq!(r.validate_numbers(), Err(TauError::Alpha(1.5)));
+        let p = TauRule::Paper {
+            px_per_unit: Some(-1.0),
+        };
+        assert_eq!(p.validate_numbers(), Err(TauError::PxPerUnit(-1.0)));
     }
 
     #[test]

@@ -398,8 +398,8 @@ fn exact_solver_equals_exhaustive_on_random_polygons() {
         let pivots = resample_pivots(&body, hull[0], 30 + case % 7, 0.0);
         let table = PairTable::new(&d, &pivots, body.perimeter());
         for n in 3..=5 {
-            let a = exhaustive::max_margin(&table, n);
-            let b = exact::max_margin(&table, n);
+            let a = exhaustive::max_margin(&table, n, &()).unwrap();
+            let b = exact::max_margin(&table, n, &()).unwrap();
             assert_eq!(
                 a.as_ref().map(|m| m.margin.to_bits()),
                 b.as_ref().map(|m| m.margin.to_bits()),
@@ -407,8 +407,10 @@ fn exact_solver_equals_exhaustive_on_random_polygons() {
             );
             if let Some(m) = a {
                 let thr = 0.5 * m.margin;
-                let x = exhaustive::min_scatter(&table, n, thr, ScatterKind::Perimeter).unwrap();
-                let y = exact::min_scatter(&table, n, thr).unwrap();
+                let x = exhaustive::min_scatter(&table, n, thr, ScatterKind::Perimeter, &())
+                    .unwrap()
+                    .unwrap();
+                let y = exact::min_scatter(&table, n, thr, &()).unwrap().unwrap();
                 assert_eq!(
                     x.scatter.to_bits(),
                     y.scatter.to_bits(),
@@ -455,11 +457,13 @@ fn ga_is_bit_identical_for_a_seed_and_differs_across_seeds() {
 #[derive(Default)]
 struct GenerationLog(Vec<(usize, Vec<Vec<usize>>)>);
 
-impl caging_planner::record::Recorder for GenerationLog {
+impl caging_planner::search::SearchObserver for GenerationLog {
     fn generation(&mut self, g: &caging_planner::search::ga::GenerationReport) {
         self.0.push((g.index, g.population.clone()));
     }
 }
+impl caging_planner::etplanning::AttemptObserver for GenerationLog {}
+impl caging_planner::recorder::Recorder for GenerationLog {}
 
 #[test]
 fn ga_genomes_stay_valid_and_its_best_margin_never_falls_within_an_attempt() {
@@ -496,7 +500,50 @@ fn ga_genomes_stay_valid_and_its_best_margin_never_falls_within_an_attempt() {
         assert!(g.best_margin >= last, "elitism keeps the best margin");
         last = g.best_margin;
     }
-    let best = exact::max_margin(&r.table, 4).unwrap().margin;
+    let best = exact::max_margin(&r.table, 4, &()).unwrap().unwrap().margin;
     assert!(last >= 0.99 * best, "GA {last} vs exact {best}");
     assert!(last <= best + 1e-15, "the GA never beats the exact optimum");
+}
+
+/// DESIGN §9: the JSON alone reproduces every margin, with and without finger radius. The
+/// pair slack of neighbours `k, k+1` is the signed depth of `p_{k+1} − p_k` in the difference
+/// body of `hull_exact` (whose radius includes `r`); the finger positions lie on its boundary;
+/// `b` is the least pair slack; the JSON read back equals the JSON written.
+#[test]
+fn plan_json_reproduces_every_margin_from_the_file_alone() {
+    use caging_planner::report::{plan_json, PlanJson};
+    for (shape, r) in [
+        (builtin::polygon(), 0.0),
+        (builtin::polygon(), 0.01),
+        (builtin::cylinder(), 0.02),
+        (square(2.0), 0.3),
+    ] {
+        let p = PlanParams {
+            finger_radius: r,
+            ..PlanParams::default()
+        };
+        let report = plan(&shape, &p).unwrap();
+        let json = plan_json(&report);
+        let text = serde_json::to_string(&json).unwrap();
+        let back: PlanJson = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, json, "{}: JSON round trip", shape.name());
+        let body = back.hull_exact.body();
+        assert_eq!(body.radius, back.object_hull.radius + r);
+        let d = body.difference_body();
+        let res = back.result.expect("caged");
+        let n = res.fingers.len();
+        let pos: Vec<Vec2> = res.fingers.iter().map(|f| v(f.position[0], f.position[1])).collect();
+        for k in 0..n {
+            let e = d.depth(pos[(k + 1) % n] - pos[k]);
+            assert!(
+                (e - res.pair_slacks[k]).abs() <= 1e-12 * body.perimeter(),
+                "{} r={r}: pair {k}: {e} from the JSON, {} reported",
+                shape.name(),
+                res.pair_slacks[k]
+            );
+            assert!(body.depth(pos[k]).abs() <= 1e-12 * body.perimeter(), "finger on the body");
+        }
+        let b = res.pair_slacks.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(b, res.margin);
+    }
 }

@@ -4,7 +4,7 @@
 
 use caging_planner::input::{builtin, Shape};
 use caging_planner::plan::{plan, PlanParams, PlanReport};
-use caging_planner::record::{Recorder, ReplayFrame};
+use caging_planner::recorder::{Recorder, ReplayFrame};
 use caging_planner::replay::experiment::{resolution, table2_on, ResolutionParams, Table2Params};
 use caging_planner::replay::{
     replay, replay_setup, replay_trials, replay_with_disturbance, Disturbance, FingerTarget,
@@ -248,6 +248,8 @@ struct Collect {
     verdicts: Vec<String>,
 }
 
+impl caging_planner::search::SearchObserver for Collect {}
+impl caging_planner::etplanning::AttemptObserver for Collect {}
 impl Recorder for Collect {
     fn replay_frame(&mut self, f: &ReplayFrame) {
         self.frames.push(f.clone());

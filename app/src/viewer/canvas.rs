@@ -349,7 +349,7 @@ pub fn paint(
 fn paint_replay_frame(
     painter: &Painter,
     t: &ToScreen,
-    frame: &caging_planner::record::ReplayFrame,
+    frame: &caging_planner::recorder::ReplayFrame,
 ) {
     let pts: Vec<Pos2> = frame.object.iter().map(|p| t.to_screen(*p)).collect();
     painter.add(Shape::closed_line(

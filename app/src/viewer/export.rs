@@ -1,10 +1,10 @@
 //! Export: the plan as `caging.plan/1` JSON ([`caging_planner::report::plan_json`]), the session
-//! as a Rerun recording (the same sink as `--save`: [`caging_planner::recording::RrdRecorder`]),
+//! as a Rerun recording (the same sink as `--save`: [`caging_planner::rrd::RrdRecorder`]),
 //! and the canvas as PNG. Files are written to a temporary name and renamed when complete.
 
 use caging_planner::input::Shape;
 use caging_planner::plan::{plan_with_recorder, PlanParams, PlanReport};
-use caging_planner::recording::RrdRecorder;
+use caging_planner::rrd::RrdRecorder;
 use caging_planner::report::plan_json;
 use std::path::{Path, PathBuf};
 

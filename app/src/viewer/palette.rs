@@ -1,11 +1,11 @@
 //! Colours: one per finger, the same palette as the recordings
-//! ([`caging_planner::recording::finger_color`]), and the layer colours.
+//! ([`caging_planner::rrd::finger_color`]), and the layer colours.
 
 use egui::Color32;
 
 /// Colour of finger `k` (the recordings' `plan/fingers` colour).
 pub fn finger_color(k: usize) -> Color32 {
-    let [r, g, b, a] = caging_planner::recording::finger_color(k);
+    let [r, g, b, a] = caging_planner::rrd::finger_color(k);
     Color32::from_rgba_unmultiplied(r, g, b, a)
 }
 

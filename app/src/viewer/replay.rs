@@ -6,7 +6,7 @@
 
 use caging_planner::input::Shape;
 use caging_planner::plan::{plan, PlanParams};
-use caging_planner::record::ReplayFrame;
+use caging_planner::recorder::ReplayFrame;
 use caging_planner::replay::{
     replay, verdict_text, PerceptionError, ReplayOutcome, ReplayParams, ReplayResult,
 };

@@ -6,7 +6,7 @@ use caging_planner::input::{builtin, load_shape, Shape};
 use caging_planner::kernel::MARGIN_REL_TOL;
 use caging_planner::pivots::BoundaryWalk;
 use caging_planner::plan::{plan_with_recorder, PlanParams, PlanReport};
-use caging_planner::record::Recorder;
+use caging_planner::recorder::Recorder;
 use caging_planner::search::exhaustive::candidates;
 use caging_planner::search::ga::GenerationReport;
 use caging_planner::search::{MinScatter, SolverKind};

@@ -2,7 +2,7 @@
 //! no self-intersection; the result is normalised to counter-clockwise order.
 
 use super::{InputError, Problem};
-use crate::kernel::{segments_intersect, signed_area, Vec2};
+use crate::kernel::{bbox_diagonal, segments_intersect, signed_area, Vec2};
 use std::path::Path;
 
 /// Validates a closed ring of points and returns it counter-clockwise, without consecutive
@@ -28,7 +28,7 @@ pub fn validate_ring(path: &Path, points: &[Vec2]) -> Result<Vec<Vec2>, InputErr
     }
     let area = signed_area(&ring);
     let scale = bbox_diagonal(&ring);
-    if area.abs() <= 1e-12 * scale * scale {
+    if area.abs() <= crate::kernel::ZERO_AREA_REL_TOL * scale * scale {
         problems.push(Problem::ZeroArea);
     }
     if let Some((first, second)) = first_self_intersection(&ring) {
@@ -69,15 +69,6 @@ fn dedup_ring(points: &[Vec2]) -> Vec<Vec2> {
 pub(crate) fn reversed_keep_first(mut ring: Vec<Vec2>) -> Vec<Vec2> {
     ring[1..].reverse();
     ring
-}
-
-fn bbox_diagonal(points: &[Vec2]) -> f64 {
-    let (mut lo, mut hi) = (points[0], points[0]);
-    for p in points {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    (hi - lo).norm()
 }
 
 /// The first pair of non-adjacent edges that intersect, by a sweep over x-sorted edges

@@ -44,7 +44,7 @@ pub use disturb::{Disturbance, PerceptionError, Probe, ProbeParams};
 use crate::input::Shape;
 use crate::kernel::Vec2;
 use crate::plan::PlanReport;
-use crate::record::{Recorder, ReplayFrame};
+use crate::recorder::{Recorder, ReplayFrame};
 use crate::rng::Rng;
 use world::World;
 

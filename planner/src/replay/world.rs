@@ -6,8 +6,9 @@ use super::{
     ReplaySetup,
 };
 use crate::input::{Outline, Shape};
+use crate::kernel::TIME_TOL;
 use crate::kernel::{signed_area, Vec2};
-use crate::record::{Recorder, ReplayFrame};
+use crate::recorder::{Recorder, ReplayFrame};
 use parry2d::shape::{Ball, Compound, TriMesh};
 use rapier2d::prelude::{
     ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
@@ -80,7 +81,7 @@ fn object_model(shape: &Shape, scale: f64) -> Result<ObjectModel, ReplayError> {
             let pts: Vec<RVec> = local_outline.iter().map(|&p| rv(p)).collect();
             let hull = crate::hull::convex_hull(&local_outline);
             let area = signed_area(&local_outline);
-            if (signed_area(&hull) - area).abs() <= 1e-9 * area.abs() {
+            if (signed_area(&hull) - area).abs() <= crate::kernel::CONVEX_AREA_REL_TOL * area.abs() {
                 SharedShape::convex_hull(&pts).ok_or_else(|| fail("degenerate convex hull"))?
             } else {
                 let mesh = TriMesh::from_polygon(pts).ok_or_else(|| fail("ear clipping failed"))?;
@@ -217,7 +218,7 @@ impl World {
                 }
                 s -= step;
             }
-            if s > s0 + 1e-12 * (1.0 + s0) {
+            if s > s0 + crate::kernel::PLACEMENT_REL_TOL * (1.0 + s0) {
                 self.shifted.push(k);
             }
             let body =
@@ -271,11 +272,11 @@ impl World {
         let (mut dv, mut dw) = (Vec2::zeros(), 0.0);
         for p in started {
             if p.duration <= 0.0 {
-                if t - p.time < dt - 1e-12 {
+                if t - p.time < dt - TIME_TOL {
                     dv += p.velocity;
                     dw += p.spin;
                 }
-            } else if t < p.time + p.duration - 1e-12 {
+            } else if t < p.time + p.duration - TIME_TOL {
                 let f = (dt.min(p.time + p.duration - t)) / p.duration;
                 dv += p.velocity * f;
                 dw += p.spin * f;
@@ -310,16 +311,16 @@ impl World {
         let mut steps = 0;
         while steps < max_steps {
             let t = steps as f64 * dt;
-            while next_probe < d.probes.len() && d.probes[next_probe].time <= t + 1e-12 {
+            while next_probe < d.probes.len() && d.probes[next_probe].time <= t + TIME_TOL {
                 next_probe += 1;
             }
             self.apply_probes(&d.probes[..next_probe], t, dt);
-            let contracting = t >= params.hold_time - 1e-12;
+            let contracting = t >= params.hold_time - TIME_TOL;
             let mut all_stopped = contracting;
             for k in 0..self.fingers.len() {
                 let gap = self.gap(self.fingers[k].centre());
                 let f = &mut self.fingers[k];
-                let at_end = f.s <= -params.overtravel + 1e-12;
+                let at_end = f.s <= -params.overtravel + TIME_TOL;
                 if gap <= tol || at_end {
                     continue;
                 }
@@ -357,7 +358,7 @@ impl World {
                 .any(|p| p.duration > 0.0 && t < p.time + p.duration);
             if all_stopped && at_rest && next_probe == d.probes.len() && !pushing {
                 rest += dt;
-                if rest >= params.settle_time - 1e-12 {
+                if rest >= params.settle_time - TIME_TOL {
                     break;
                 }
             } else {

@@ -15,10 +15,11 @@
 //! scatter does not decompose over neighbours; for it (and `n ≥ 4`) the solver falls back to the
 //! pruned enumeration.
 
-use super::{better, exhaustive, MaxMargin, MinScatter, SetSearch};
+use super::{
+    better, check, exhaustive, Cancelled, MaxMargin, MinScatter, SearchObserver, SetSearch,
+};
 use crate::cspace::PairTable;
 use crate::margin::ScatterKind;
-use crate::record::Recorder;
 
 /// The exact dynamic-programming solver.
 #[derive(Clone, Debug, Default)]
@@ -33,9 +34,9 @@ impl SetSearch for Exact {
         &mut self,
         table: &PairTable,
         n: usize,
-        _rec: &mut dyn Recorder,
-    ) -> Option<MaxMargin> {
-        max_margin(table, n)
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MaxMargin>, Cancelled> {
+        max_margin(table, n, obs)
     }
 
     fn min_scatter(
@@ -44,12 +45,12 @@ impl SetSearch for Exact {
         n: usize,
         threshold: f64,
         kind: ScatterKind,
-        _rec: &mut dyn Recorder,
-    ) -> Option<MinScatter> {
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MinScatter>, Cancelled> {
         if kind == ScatterKind::PairwiseSum && n > 3 {
-            return exhaustive::min_scatter(table, n, threshold, kind);
+            return exhaustive::min_scatter(table, n, threshold, kind, obs);
         }
-        min_scatter(table, n, threshold)
+        min_scatter(table, n, threshold, obs)
     }
 }
 
@@ -89,10 +90,14 @@ fn min_of(a: f64, b: f64) -> f64 {
 /// best outgoing and incoming steps), after a lower bound from evenly spaced sets; a start
 /// whose bound cannot beat the incumbent is skipped, and only path ends whose value still beats
 /// it are extended.
-pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
+pub fn max_margin(
+    t: &PairTable,
+    n: usize,
+    obs: &dyn SearchObserver,
+) -> Result<Option<MaxMargin>, Cancelled> {
     let size = t.len();
     if n < 3 || n > size {
-        return None;
+        return Ok(None);
     }
     let win = incoming_weights(t);
     let (mut best, mut best_set) = evenly_spaced_bound(t, n);
@@ -114,6 +119,7 @@ pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
         if ub <= best {
             break;
         }
+        check(obs)?;
         let row = t.weight_row(s);
         val[1][s + 1..].copy_from_slice(&row[s + 1..]);
         for k in 2..n {
@@ -132,10 +138,10 @@ pub fn max_margin(t: &PairTable, n: usize) -> Option<MaxMargin> {
             }
         }
     }
-    (!best_set.is_empty()).then_some(MaxMargin {
+    Ok((!best_set.is_empty()).then_some(MaxMargin {
         fingers: best_set,
         margin: best,
-    })
+    }))
 }
 
 /// `max_i min(a[i], b[i])`, in four independent lanes so the compiler can vectorise it.
@@ -212,10 +218,15 @@ fn backtrack_max(t: &PairTable, val: &[Vec<f64>], s: usize, last: usize, n: usiz
 }
 
 /// The least-perimeter closure `n`-set whose neighbour slacks all exceed `threshold`.
-pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter> {
+pub fn min_scatter(
+    t: &PairTable,
+    n: usize,
+    threshold: f64,
+    obs: &dyn SearchObserver,
+) -> Result<Option<MinScatter>, Cancelled> {
     let size = t.len();
     if n < 3 || n > size {
-        return None;
+        return Ok(None);
     }
     let inf = f64::INFINITY;
     // Masked incoming distances: md[j * N + i] = |p_j − p_i| when w(i → j) > threshold.
@@ -233,6 +244,7 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
     let mut best: Option<MinScatter> = None;
     let mut alive: Vec<usize> = Vec::with_capacity(size);
     for s in 0..=size - n {
+        check(obs)?;
         for j in s + 1..size {
             let ok = md[j * size + s] < inf;
             cost[1][j] = if ok { t.dist(s, j) } else { inf };
@@ -297,7 +309,7 @@ pub fn min_scatter(t: &PairTable, n: usize, threshold: f64) -> Option<MinScatter
             }
         }
     }
-    best
+    Ok(best)
 }
 
 fn backtrack_scatter(

@@ -5,10 +5,9 @@
 //! already no better than the incumbent; for the least scatter, when a neighbour step fails the
 //! threshold or closure, or the partial scatter already reaches the incumbent's.
 
-use super::{better, MaxMargin, MinScatter, SetSearch};
+use super::{better, check, Cancelled, MaxMargin, MinScatter, SearchObserver, SetSearch};
 use crate::cspace::PairTable;
 use crate::margin::{table_scatter, ScatterKind};
-use crate::record::Recorder;
 
 /// The exhaustive solver.
 #[derive(Clone, Debug, Default)]
@@ -23,9 +22,9 @@ impl SetSearch for Exhaustive {
         &mut self,
         table: &PairTable,
         n: usize,
-        _rec: &mut dyn Recorder,
-    ) -> Option<MaxMargin> {
-        max_margin(table, n)
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MaxMargin>, Cancelled> {
+        max_margin(table, n, obs)
     }
 
     fn min_scatter(
@@ -34,28 +33,33 @@ impl SetSearch for Exhaustive {
         n: usize,
         threshold: f64,
         kind: ScatterKind,
-        _rec: &mut dyn Recorder,
-    ) -> Option<MinScatter> {
-        min_scatter(table, n, threshold, kind)
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MinScatter>, Cancelled> {
+        min_scatter(table, n, threshold, kind, obs)
     }
 }
 
 /// The closure set with the largest breaking margin (the first in lexicographic order on ties).
-pub fn max_margin(table: &PairTable, n: usize) -> Option<MaxMargin> {
+pub fn max_margin(
+    table: &PairTable,
+    n: usize,
+    obs: &dyn SearchObserver,
+) -> Result<Option<MaxMargin>, Cancelled> {
     let size = table.len();
     if n < 3 || n > size {
-        return None;
+        return Ok(None);
     }
     let mut set = vec![0usize; n];
     let mut best = (f64::NEG_INFINITY, Vec::new());
     for first in 0..=size - n {
+        check(obs)?;
         set[0] = first;
         max_rec(table, n, 1, f64::INFINITY, &mut set, &mut best);
     }
-    (!best.1.is_empty()).then_some(MaxMargin {
+    Ok((!best.1.is_empty()).then_some(MaxMargin {
         fingers: best.1,
         margin: best.0,
-    })
+    }))
 }
 
 fn max_rec(
@@ -90,13 +94,15 @@ pub fn min_scatter(
     n: usize,
     threshold: f64,
     kind: ScatterKind,
-) -> Option<MinScatter> {
+    obs: &dyn SearchObserver,
+) -> Result<Option<MinScatter>, Cancelled> {
     let mut best: Option<MinScatter> = None;
     for_each_candidate(
         table,
         n,
         threshold,
         kind,
+        obs,
         &mut |set, margin, scatter, bound| {
             let wins = match &best {
                 None => true,
@@ -111,8 +117,8 @@ pub fn min_scatter(
             }
             *bound = best.as_ref().map_or(f64::INFINITY, |b| b.scatter);
         },
-    );
-    best
+    )?;
+    Ok(best)
 }
 
 /// Up to `limit` candidate sets (margin above `threshold`) with the least scatter, sorted by
@@ -123,13 +129,15 @@ pub fn candidates(
     threshold: f64,
     kind: ScatterKind,
     limit: usize,
-) -> Vec<MinScatter> {
+    obs: &dyn SearchObserver,
+) -> Result<Vec<MinScatter>, Cancelled> {
     let mut out: Vec<MinScatter> = Vec::new();
     for_each_candidate(
         table,
         n,
         threshold,
         kind,
+        obs,
         &mut |set, margin, scatter, bound| {
             out.push(MinScatter {
                 fingers: set.to_vec(),
@@ -145,13 +153,13 @@ pub fn candidates(
                 *bound = out.last().map_or(f64::INFINITY, |c| c.scatter).next_up();
             }
         },
-    );
+    )?;
     out.sort_by(|a, b| {
         let (ka, kb) = (table.scatter_key(a.scatter), table.scatter_key(b.scatter));
         ka.total_cmp(&kb).then(b.margin.total_cmp(&a.margin))
     });
     out.truncate(limit);
-    out
+    Ok(out)
 }
 
 /// A candidate visitor: `(set, margin, scatter, bound)`; it may lower the bound to prune.
@@ -164,11 +172,12 @@ fn for_each_candidate(
     n: usize,
     threshold: f64,
     kind: ScatterKind,
+    obs: &dyn SearchObserver,
     visit: &mut Visitor<'_>,
-) {
+) -> Result<(), Cancelled> {
     let size = table.len();
     if n < 3 || n > size {
-        return;
+        return Ok(());
     }
     let mut set = vec![0usize; n];
     let mut bound = f64::INFINITY;
@@ -181,9 +190,11 @@ fn for_each_candidate(
         bound: &mut bound,
     };
     for first in 0..=size - n {
+        check(obs)?;
         set[0] = first;
         scatter_rec(&mut ctx, 1, f64::INFINITY, 0.0, &mut set);
     }
+    Ok(())
 }
 
 struct Ctx<'a> {

@@ -15,8 +15,60 @@ pub mod ga;
 
 use crate::cspace::PairTable;
 use crate::margin::ScatterKind;
-use crate::record::Recorder;
+use ga::GenerationReport;
 use serde::{Deserialize, Serialize};
+
+/// What a search reports while it runs, and how it is stopped: the searches' narrow view of the
+/// pipeline's [`Recorder`](crate::recorder::Recorder). `()` observes nothing and never cancels.
+pub trait SearchObserver {
+    /// One generation of a genetic search.
+    fn generation(&mut self, _report: &GenerationReport) {}
+
+    /// Whether the search should stop now (polled by every solver between units of work: a
+    /// start index, a generation). A cancelled search returns [`Cancelled`].
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+impl SearchObserver for () {}
+
+/// A cancellation flag an observer can poll (the viewer's Esc sets it from the UI thread).
+#[derive(Clone, Debug, Default)]
+pub struct CancelFlag(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl CancelFlag {
+    /// Asks the search to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Whether [`CancelFlag::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl SearchObserver for CancelFlag {
+    fn cancelled(&self) -> bool {
+        self.is_cancelled()
+    }
+}
+
+/// The search was stopped by its observer before it finished.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the search was cancelled")]
+pub struct Cancelled;
+
+/// `Err(Cancelled)` when the observer asks the search to stop.
+#[inline]
+pub(crate) fn check(obs: &dyn SearchObserver) -> Result<(), Cancelled> {
+    if obs.cancelled() {
+        Err(Cancelled)
+    } else {
+        Ok(())
+    }
+}
 
 /// The set with the largest breaking margin.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,8 +100,8 @@ pub trait SetSearch {
         &mut self,
         table: &PairTable,
         n: usize,
-        rec: &mut dyn Recorder,
-    ) -> Option<MaxMargin>;
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MaxMargin>, Cancelled>;
 
     /// The closure set of `n` fingers whose every neighbour slack exceeds `threshold` with the
     /// least scatter (ties: larger margin, then lexicographic order).
@@ -59,8 +111,8 @@ pub trait SetSearch {
         n: usize,
         threshold: f64,
         kind: ScatterKind,
-        rec: &mut dyn Recorder,
-    ) -> Option<MinScatter>;
+        obs: &mut dyn SearchObserver,
+    ) -> Result<Option<MinScatter>, Cancelled>;
 }
 
 /// Which solver `caging plan --solver` uses.

@@ -16,7 +16,7 @@ pub const FINGER_PALETTE: [[u8; 4]; 6] = [
 /// The colour of finger `k` (RGBA): the same in every recording entity and in the viewer.
 ///
 /// ```
-/// use caging_planner::recording::finger_color;
+/// use caging_planner::rrd::finger_color;
 /// assert_eq!(finger_color(0), finger_color(6));
 /// assert_ne!(finger_color(0), finger_color(1));
 /// ```

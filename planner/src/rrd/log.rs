@@ -1,4 +1,4 @@
-//! One small `log_*` step per [`crate::record::Recorder`] event: turns the planner's plain data
+//! One small `log_*` step per [`crate::recorder::Recorder`] event: turns the planner's plain data
 //! into the archetypes of [`super::layout`] and sends them on the right timeline.
 
 use super::layout::{self as L, cc_entity};
@@ -11,8 +11,9 @@ use crate::hull::RoundedConvex;
 use crate::input::{Outline, Shape};
 use crate::kernel::Vec2;
 use crate::pivots::Pivots;
-use crate::plan::{Convexified, PlanGeometry};
-use crate::record::{ReplayFrame, Stage};
+use crate::convexify::Convexified;
+use crate::outcome::PlanGeometry;
+use crate::recorder::{ReplayFrame, Stage};
 use crate::search::ga::GenerationReport;
 use rerun::components::{Radius, TextLogLevel};
 use rerun::{
@@ -20,8 +21,6 @@ use rerun::{
     SerializedComponentColumn, TextDocument, TextLog, TimeColumn,
 };
 
-/// Relative chord error of sampled rounded outlines (the JSON report's `hull` uses the same).
-const SAMPLING_REL_ERROR: f64 = 1e-4;
 /// Normals are drawn this long, relative to the boundary's bounding-box diagonal.
 const NORMAL_LENGTH_REL: f64 = 0.04;
 /// Marker size of point fingers (`r = 0`), in UI points.
@@ -77,7 +76,7 @@ fn closed(points: &[Vec2]) -> Vec<[f32; 2]> {
 }
 
 fn sampled(body: &RoundedConvex) -> Vec<Vec2> {
-    body.sampled(SAMPLING_REL_ERROR * body.perimeter())
+    body.sampled(crate::kernel::DRAW_SAMPLING_REL_ERROR * body.perimeter())
 }
 
 /// Rerun radius of a finger: scene units, or a fixed marker for point fingers.
@@ -175,7 +174,7 @@ impl Logger {
     }
 
     pub(crate) fn boundary(&mut self, shape: &Shape, cloud: &BoundaryCloud) {
-        self.units = shape.units().clone();
+        self.units = shape.units().to_string();
         let outer = match shape.outline() {
             Outline::Polygon { outer, .. } => outer.clone(),
             Outline::Circle { .. } => shape.outer_polygon(cloud.len().max(3)),

@@ -2,27 +2,33 @@
 //! to a [`Recorder`], so the viewer and the `.rrd` recordings show exactly the values the planner
 //! used. All methods default to doing nothing, and `()` is the no-op recorder.
 //!
-//! No recording format appears here; the Rerun sink lives in [`crate::recording`] (feature
-//! `rerun`), the viewer has its own.
+//! No recording format appears here; the Rerun sink lives in `crate::rrd` (feature `rerun`),
+//! the viewer has its own. The searches see only their narrow part of this trait
+//! ([`SearchObserver`]: generations and cancellation; [`AttemptObserver`]: Algorithm 1's
+//! attempts), so nothing below the pipeline depends on this module, and this module depends
+//! only on the data types of the stages below it.
 
 use crate::boundary::BoundaryCloud;
-use crate::etplanning::Attempt;
+use crate::convexify::Convexified;
+use crate::etplanning::{Attempt, AttemptObserver};
 use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::kernel::Vec2;
+use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
-use crate::plan::{Convexified, PlanReport};
 use crate::search::ga::GenerationReport;
+use crate::search::SearchObserver;
 
-/// Pipeline stages, in order; the `stage` timeline of the recordings counts them.
+/// Pipeline stages, in the order the pipeline runs them; the `stage` timeline of the
+/// recordings counts them, and the viewer steps through the same names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Stage {
     /// Boundary cloud and normals.
     Boundary,
-    /// Pivots at equal arc length.
-    Pivots,
     /// Simplification, hull and the convexity test.
     Convexify,
+    /// Pivots at equal arc length on the hull.
+    Pivots,
     /// Difference body and CC regions.
     Cspace,
     /// Search over finger sets (Algorithm 1's attempts, GA generations).
@@ -39,8 +45,8 @@ impl Stage {
     /// All stages in pipeline order.
     pub const ALL: [Stage; 8] = [
         Stage::Boundary,
-        Stage::Pivots,
         Stage::Convexify,
+        Stage::Pivots,
         Stage::Cspace,
         Stage::Search,
         Stage::Plan,
@@ -51,6 +57,11 @@ impl Stage {
     /// Position on the `stage` timeline.
     pub fn index(self) -> i64 {
         self as i64
+    }
+
+    /// The stage called `name` (as [`Stage::name`] spells it).
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
     }
 
     /// Lower-case name.
@@ -81,8 +92,9 @@ pub struct ReplayFrame {
     pub finger_radius: f64,
 }
 
-/// Receives what each stage produced.
-pub trait Recorder {
+/// Receives what each stage produced (and, through its supertraits, every GA generation,
+/// every attempt of Algorithm 1, and whether to cancel).
+pub trait Recorder: AttemptObserver {
     /// The validated shape and its boundary cloud.
     fn boundary(&mut self, _shape: &Shape, _cloud: &BoundaryCloud) {}
     /// The planning hull (after simplification) and the convexity verdict.
@@ -91,10 +103,6 @@ pub trait Recorder {
     fn pivots(&mut self, _pivots: &Pivots) {}
     /// The difference body the margins are measured in (grown by `2r`).
     fn cspace(&mut self, _difference_body: &RoundedConvex) {}
-    /// One generation of a genetic search.
-    fn generation(&mut self, _report: &GenerationReport) {}
-    /// One attempt of Algorithm 1.
-    fn attempt(&mut self, _attempt: &Attempt) {}
     /// The finished plan (or the reason there is none). Sinks that draw it derive what they
     /// need ([`PlanReport::geometry`], [`crate::report::summary_markdown`]), so a recorder that
     /// ignores it costs the planner nothing.
@@ -107,8 +115,26 @@ pub trait Recorder {
 
 impl Recorder for () {}
 
-/// Sends every event to two recorders (e.g. a Rerun file and the viewer's collector).
+/// Sends every event to two recorders (e.g. a Rerun file and the viewer's collector); the
+/// search is cancelled when either asks.
 pub struct Tee<'a>(pub &'a mut dyn Recorder, pub &'a mut dyn Recorder);
+
+impl SearchObserver for Tee<'_> {
+    fn generation(&mut self, g: &GenerationReport) {
+        self.0.generation(g);
+        self.1.generation(g);
+    }
+    fn cancelled(&self) -> bool {
+        self.0.cancelled() || self.1.cancelled()
+    }
+}
+
+impl AttemptObserver for Tee<'_> {
+    fn attempt(&mut self, a: &Attempt) {
+        self.0.attempt(a);
+        self.1.attempt(a);
+    }
+}
 
 impl Recorder for Tee<'_> {
     fn boundary(&mut self, s: &Shape, c: &BoundaryCloud) {
@@ -126,14 +152,6 @@ impl Recorder for Tee<'_> {
     fn cspace(&mut self, d: &RoundedConvex) {
         self.0.cspace(d);
         self.1.cspace(d);
-    }
-    fn generation(&mut self, g: &GenerationReport) {
-        self.0.generation(g);
-        self.1.generation(g);
-    }
-    fn attempt(&mut self, a: &Attempt) {
-        self.0.attempt(a);
-        self.1.attempt(a);
     }
     fn outcome(&mut self, r: &PlanReport) {
         self.0.outcome(r);

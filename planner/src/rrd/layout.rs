@@ -1,7 +1,7 @@
 //! Entity paths and timelines of the recordings (DESIGN §5): the public contract, declared once.
 //! `recordings/README.md` documents the same table for users.
 
-/// Sequence timeline: one step per pipeline stage ([`crate::record::Stage::index`]).
+/// Sequence timeline: one step per pipeline stage ([`crate::recorder::Stage::index`]).
 pub const STAGE: &str = "stage";
 /// Sequence timeline: the GA generation over the whole search (all attempts and phases).
 pub const GENERATION: &str = "generation";

@@ -23,13 +23,15 @@ mod sink;
 pub use palette::finger_color;
 
 use crate::boundary::BoundaryCloud;
-use crate::etplanning::Attempt;
+use crate::etplanning::{Attempt, AttemptObserver};
 use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::pivots::Pivots;
-use crate::plan::{Convexified, PlanReport};
-use crate::record::{Recorder, ReplayFrame};
+use crate::convexify::Convexified;
+use crate::outcome::PlanReport;
+use crate::recorder::{Recorder, ReplayFrame};
 use crate::search::ga::GenerationReport;
+use crate::search::SearchObserver;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 use sink::{EncoderSink, SinkState};
 use std::path::{Path, PathBuf};
@@ -212,6 +214,18 @@ impl Drop for RrdRecorder {
     }
 }
 
+impl SearchObserver for RrdRecorder {
+    fn generation(&mut self, report: &GenerationReport) {
+        self.logger.generation(report);
+    }
+}
+
+impl AttemptObserver for RrdRecorder {
+    fn attempt(&mut self, attempt: &Attempt) {
+        self.logger.attempt(attempt);
+    }
+}
+
 impl Recorder for RrdRecorder {
     fn boundary(&mut self, shape: &Shape, cloud: &BoundaryCloud) {
         self.logger.boundary(shape, cloud);
@@ -224,12 +238,6 @@ impl Recorder for RrdRecorder {
     }
     fn cspace(&mut self, difference_body: &RoundedConvex) {
         self.logger.cspace(difference_body);
-    }
-    fn generation(&mut self, report: &GenerationReport) {
-        self.logger.generation(report);
-    }
-    fn attempt(&mut self, attempt: &Attempt) {
-        self.logger.attempt(attempt);
     }
     fn outcome(&mut self, report: &PlanReport) {
         let summary = crate::report::summary_markdown(report);
