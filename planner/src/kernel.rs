@@ -27,6 +27,19 @@ pub const SCATTER_REL_TOL: f64 = 1e-11;
 /// below `π − ANGLE_TOL`, so that exactly opposite normals never make closure through rounding.
 pub const ANGLE_TOL: f64 = 1e-9;
 
+/// The verifier's contact tolerance, relative to the object radius `ρ`: a finger disc overlaps
+/// the object only when it reaches deeper than `CONTACT_REL_TOL · ρ` (touching is free).
+pub const CONTACT_REL_TOL: f64 = 1e-9;
+
+/// Bits of the verifier's integer grid: the box of every obstacle fits in `±2^VERIFY_GRID_BITS`
+/// units, two bits inside `i_overlay`'s conservative `i32` budget.
+pub const VERIFY_GRID_BITS: u32 = 27;
+
+/// Slack of the verifier's obstacles, in grid units: upper obstacles shrink and lower ones grow
+/// by this much beyond `δ`, so rounding onto the grid (at most a few units) never breaks the
+/// soundness of either side.
+pub const VERIFY_SNAP_UNITS: f64 = 32.0;
+
 /// Twice the signed area of the triangle `(a, b, c)`: positive when `a → b → c` turns left (CCW).
 #[inline]
 pub fn orient2d(a: Vec2, b: Vec2, c: Vec2) -> f64 {

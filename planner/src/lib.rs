@@ -39,5 +39,6 @@ pub mod rng;
 pub mod search;
 pub mod tau;
 pub mod units;
+pub mod verify;
 
 pub use kernel::Vec2;

@@ -1,0 +1,362 @@
+//! The two-sided slice graph and its search (DESIGN §6.2, step 3).
+//!
+//! 1. Check the start: a finger overlapping the object there is `Collides`.
+//! 2. Upper graph (obstacles from `A ⊕ B(r − δ)`, inscribed arcs): breadth-first from the start's
+//!    cell in slice 0, joining cell `X` of slice `k` to the cells of slices `k ± 1` that hold a
+//!    piece of `X ∖ U_{k±1}`. Slices are built only when the search reaches them, and the search
+//!    stops at the first outside cell. None reached: **caged**.
+//! 3. Lower graph (obstacles from `A ⊕ B(r + δ)`, circumscribed arcs), the same search, run only
+//!    when the upper one reached outside. An outside cell reached: **escapes**, with the chain of
+//!    cells and a rotation point in each overlap (made into a path by [`super::path`]).
+//! 4. Otherwise double `M` (while `≤ max_slices`) and repeat; finally **undecided**.
+//!
+//! Both sides carry a slack of [`VERIFY_SNAP_UNITS`] grid units so that rounding onto the grid
+//! never makes either side unsound.
+
+use super::object::Contours;
+use super::slices::{Engine, Grid, Location, Slice};
+use super::{check_input, path, Pose, SearchStats, Side, Verdict, Verification, Verifier};
+use super::VerifyError;
+use crate::kernel::{Vec2, CONTACT_REL_TOL, VERIFY_SNAP_UNITS};
+use std::collections::{HashMap, VecDeque};
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// A node of a slice graph: a cell of one slice, reached from its parent by a rotation at `via`.
+#[derive(Clone, Debug)]
+pub(crate) struct Node {
+    /// Slice index `k ∈ 0..M`.
+    pub(crate) k: usize,
+    /// The cell (never [`Location::Obstacle`]).
+    pub(crate) cell: Location,
+    /// The node it was reached from, the rotation point (grid space) and the turn (±1 slice).
+    pub(crate) parent: Option<(usize, [f64; 2], i32)>,
+}
+
+/// How a search ended.
+#[derive(Clone, Debug)]
+pub(crate) enum Outcome {
+    /// The start lies inside an obstacle of this graph.
+    NoStart,
+    /// An outside cell was reached: `nodes[goal]`, with parents back to the start.
+    Reached {
+        /// Every node created.
+        nodes: Vec<Node>,
+        /// The outside node.
+        goal: usize,
+    },
+    /// The start's component has `cells` cells, none outside.
+    Exhausted {
+        /// Cells in the component.
+        cells: usize,
+    },
+}
+
+/// One side's slice graph at one `M`, its slices built lazily.
+pub(crate) struct Graph {
+    side: Side,
+    m: usize,
+    theta0: f64,
+    q: Arc<Contours>,
+    rel: Vec<Vec2>,
+    slices: Vec<Option<Slice>>,
+    engine: Engine,
+    /// Slices built so far.
+    pub(crate) built: usize,
+}
+
+impl Graph {
+    pub(crate) fn new(side: Side, m: usize, theta0: f64, q: Arc<Contours>, rel: Vec<Vec2>) -> Self {
+        Self {
+            side,
+            m,
+            theta0,
+            q,
+            rel,
+            slices: vec![None; m],
+            engine: Engine::new(),
+            built: 0,
+        }
+    }
+
+    /// `M`.
+    pub(crate) fn m(&self) -> usize {
+        self.m
+    }
+
+    /// `θ_k`.
+    pub(crate) fn theta(&self, k: usize) -> f64 {
+        self.theta0 + TAU * k as f64 / self.m as f64
+    }
+
+    /// Slice `k`, built on first use (polling `cancel`).
+    pub(crate) fn slice(
+        &mut self,
+        k: usize,
+        grid: &Grid,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<&Slice, VerifyError> {
+        if self.slices[k].is_none() {
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(VerifyError::Cancelled);
+            }
+            let theta = self.theta(k);
+            let s = Slice::build(&mut self.engine, &self.q, &self.rel, theta, grid);
+            self.slices[k] = Some(s);
+            self.built += 1;
+        }
+        self.slices[k]
+            .as_ref()
+            .ok_or_else(|| VerifyError::OutOfRange("slice not built".into()))
+    }
+
+    /// Interior points of the pieces of cell `cell` of slice `k` outside the union of slice `k2`.
+    fn overlap(
+        &mut self,
+        k: usize,
+        cell: usize,
+        k2: usize,
+        grid: &Grid,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Vec<[f64; 2]>, VerifyError> {
+        self.slice(k, grid, cancel)?;
+        self.slice(k2, grid, cancel)?;
+        let Graph { slices, engine, .. } = self;
+        match (&slices[k], &slices[k2]) {
+            (Some(a), Some(b)) => Ok(a.overlap_points(cell, b, engine)),
+            _ => Err(VerifyError::OutOfRange("slice not built".into())),
+        }
+    }
+
+    /// Breadth-first search from the start (grid space, slice 0) to an outside cell.
+    pub(crate) fn search(
+        &mut self,
+        start: [f64; 2],
+        grid: &Grid,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Outcome, VerifyError> {
+        let first = self.slice(0, grid, cancel)?.locate(start);
+        let root = Node {
+            k: 0,
+            cell: first,
+            parent: None,
+        };
+        let mut nodes = vec![root];
+        match first {
+            Location::Obstacle => return Ok(Outcome::NoStart),
+            Location::Outside => return Ok(Outcome::Reached { nodes, goal: 0 }),
+            Location::Cell(_) => {}
+        }
+        let mut seen: HashMap<(usize, usize), ()> = HashMap::new();
+        if let Location::Cell(i) = first {
+            seen.insert((0, i), ());
+        }
+        let mut queue = VecDeque::from([0usize]);
+        let turns: &[i32] = match self.m {
+            1 => &[],
+            2 => &[1],
+            _ => &[1, -1],
+        };
+        while let Some(n) = queue.pop_front() {
+            let (k, cell) = match nodes[n].cell {
+                Location::Cell(i) => (nodes[n].k, i),
+                _ => continue,
+            };
+            for &turn in turns {
+                let k2 = (k as i64 + i64::from(turn)).rem_euclid(self.m as i64) as usize;
+                for p in self.overlap(k, cell, k2, grid, cancel)? {
+                    let loc = match self.slice(k2, grid, cancel)?.locate(p) {
+                        // A piece inside an obstacle is rounding at a sliver: the upper side
+                        // must not lose the connection, so it counts it as outside.
+                        Location::Obstacle if self.side == Side::Upper => Location::Outside,
+                        Location::Obstacle => continue,
+                        l => l,
+                    };
+                    let node = Node {
+                        k: k2,
+                        cell: loc,
+                        parent: Some((n, p, turn)),
+                    };
+                    match loc {
+                        Location::Cell(j) => {
+                            if seen.insert((k2, j), ()).is_none() {
+                                nodes.push(node);
+                                queue.push_back(nodes.len() - 1);
+                            }
+                        }
+                        _ => {
+                            nodes.push(node);
+                            let goal = nodes.len() - 1;
+                            return Ok(Outcome::Reached { nodes, goal });
+                        }
+                    }
+                }
+            }
+        }
+        Ok(Outcome::Exhausted { cells: nodes.len() })
+    }
+}
+
+/// `δ = 2ρ sin(Δθ/4)` with `Δθ = 2π/M` (0 for one slice).
+pub(crate) fn delta_for(rho: f64, m: usize) -> f64 {
+    if m <= 1 {
+        0.0
+    } else {
+        2.0 * rho * (PI / (2.0 * m as f64)).sin()
+    }
+}
+
+/// The translation box of a problem: every obstacle and the start, with `pad` to spare.
+fn problem_box(rel: &[Vec2], start: Vec2, pad: f64) -> (Vec2, Vec2) {
+    let mut lo = start;
+    let mut hi = start;
+    for p in rel {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    (lo - Vec2::repeat(pad), hi + Vec2::repeat(pad))
+}
+
+/// Everything one verification shares between its attempts.
+pub(crate) struct Setup {
+    pub(crate) grid: Grid,
+    pub(crate) rel: Vec<Vec2>,
+    pub(crate) corners: [[f64; 2]; 4],
+    pub(crate) start: [f64; 2],
+    pub(crate) eps: f64,
+}
+
+impl Setup {
+    pub(crate) fn new(
+        v: &Verifier<'_>,
+        fingers: &[Vec2],
+        start: Pose,
+        delta0: f64,
+    ) -> Result<Self, VerifyError> {
+        let c = v.object.reference_point();
+        let rho = v.rho();
+        let rel: Vec<Vec2> = fingers.iter().map(|p| p - c).collect();
+        let pad = rho * (1.0 + v.params.box_margin) + delta0;
+        let (lo, hi) = problem_box(&rel, start.t(), pad);
+        let grid = Grid::new(lo, hi)?;
+        let snap = |p: Vec2| {
+            let q = grid.to_int(p);
+            [f64::from(q.x), f64::from(q.y)]
+        };
+        let corners = [
+            snap(lo),
+            snap(Vec2::new(hi.x, lo.y)),
+            snap(hi),
+            snap(Vec2::new(lo.x, hi.y)),
+        ];
+        let eps = VERIFY_SNAP_UNITS * grid.unit();
+        let start = grid.to_space(start.t());
+        Ok(Self {
+            grid,
+            rel,
+            corners,
+            start,
+            eps,
+        })
+    }
+}
+
+/// The verifier's decision procedure (module doc, steps 1–4). `one_slice`: rotation fixed.
+pub(crate) fn decide(
+    v: &mut Verifier<'_>,
+    fingers: &[Vec2],
+    start: Pose,
+    cancel: Option<&AtomicBool>,
+    one_slice: bool,
+) -> Result<Verification, VerifyError> {
+    check_input(fingers, start)?;
+    let rho = v.rho();
+    let mut m = if one_slice { 1 } else { v.params.slices };
+    let mut out = Verification {
+        verdict: Verdict::Caged,
+        slices: m,
+        delta: delta_for(rho, m),
+        reference_point: v.object.reference_point(),
+        rho,
+        stats: SearchStats::default(),
+    };
+    let contact = CONTACT_REL_TOL * rho;
+    if let Some(finger) = v.object.overlapping_finger(start, fingers, v.radius, contact) {
+        out.verdict = Verdict::Collides { finger };
+        return Ok(out);
+    }
+    let setup = Setup::new(v, fingers, start, out.delta)?;
+    loop {
+        out.slices = m;
+        out.delta = delta_for(rho, m);
+        out.verdict = attempt(v, &setup, start, m, cancel, &mut out.stats)?;
+        let last = one_slice || m * 2 > v.params.max_slices;
+        if last || !matches!(out.verdict, Verdict::Undecided { .. }) {
+            return Ok(out);
+        }
+        m *= 2;
+    }
+}
+
+/// One attempt at `M` slices: the upper search, then (if needed) the lower one and the path.
+fn attempt(
+    v: &mut Verifier<'_>,
+    setup: &Setup,
+    start: Pose,
+    m: usize,
+    cancel: Option<&AtomicBool>,
+    stats: &mut SearchStats,
+) -> Result<Verdict, VerifyError> {
+    stats.attempts += 1;
+    let rho = v.rho();
+    let delta = delta_for(rho, m);
+    let tol = v.params.arc_tolerance * rho;
+    let r = v.radius;
+    let q_up = v.offsets.get(v.object, r - delta - setup.eps, Side::Upper, tol);
+    let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
+    let upper = up.search(setup.start, &setup.grid, cancel)?;
+    stats.slices_built += up.built;
+    let upper_cells = match upper {
+        Outcome::Exhausted { cells } => {
+            stats.upper_cells += cells;
+            return Ok(Verdict::Caged);
+        }
+        Outcome::Reached { ref nodes, .. } => nodes.len(),
+        Outcome::NoStart => 0,
+    };
+    stats.upper_cells += upper_cells;
+    let q_lo = v.offsets.get(v.object, r + delta + setup.eps, Side::Lower, tol);
+    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
+    let lower = low.search(setup.start, &setup.grid, cancel)?;
+    let verdict = match lower {
+        Outcome::Reached { nodes, goal } => {
+            stats.lower_cells += nodes.len();
+            let path = path::escape_path(&mut low, &nodes, goal, start, setup, cancel)?;
+            let step = if delta > 0.0 { delta } else { tol } * v.params.path_check_step;
+            path::check_path(v.object, &setup_fingers(v, setup), r, &path, step, rho)?;
+            Verdict::Escapes { path }
+        }
+        Outcome::Exhausted { cells } => {
+            stats.lower_cells += cells;
+            Verdict::Undecided {
+                slices: m,
+                upper_cells,
+                lower_cells: cells,
+            }
+        }
+        Outcome::NoStart => Verdict::Undecided {
+            slices: m,
+            upper_cells,
+            lower_cells: 0,
+        },
+    };
+    stats.slices_built += low.built;
+    Ok(verdict)
+}
+
+/// The finger centres back in world coordinates.
+fn setup_fingers(v: &Verifier<'_>, setup: &Setup) -> Vec<Vec2> {
+    let c = v.object.reference_point();
+    setup.rel.iter().map(|p| p + c).collect()
+}
