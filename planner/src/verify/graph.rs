@@ -355,6 +355,47 @@ fn attempt(
     Ok(verdict)
 }
 
+/// Which one-sided question [`certify`] answers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Claim {
+    /// Is the start certified caged (the upper graph alone)?
+    Caged,
+    /// Is an escape certified (the lower graph alone, without building the path)?
+    Escapes,
+}
+
+/// One side of one attempt at `v.params.slices` (or one slice), without refinement: the
+/// bisection's verdict, which needs only one of the two graphs.
+pub(crate) fn certify(
+    v: &mut Verifier<'_>,
+    fingers: &[Vec2],
+    start: Pose,
+    one_slice: bool,
+    claim: Claim,
+) -> Result<bool, VerifyError> {
+    check_input(fingers, start)?;
+    let rho = v.rho();
+    let m = if one_slice { 1 } else { v.params.slices };
+    let delta = delta_for(rho, m);
+    let contact = CONTACT_REL_TOL * rho;
+    if v.object.overlapping_finger(start, fingers, v.radius, contact).is_some() {
+        return Ok(false);
+    }
+    let setup = Setup::new(v, fingers, start, delta)?;
+    let tol = v.params.arc_tolerance * rho;
+    let (side, s) = match claim {
+        Claim::Caged => (Side::Upper, v.radius - delta - setup.eps),
+        Claim::Escapes => (Side::Lower, v.radius + delta + setup.eps),
+    };
+    let q = v.offsets.get(v.object, s, side, tol);
+    let mut g = Graph::new(side, m, start.theta, q, setup.rel.clone());
+    Ok(match (claim, g.search(setup.start, &setup.grid, None)?) {
+        (Claim::Caged, Outcome::Exhausted { .. }) => true,
+        (Claim::Escapes, Outcome::Reached { .. }) => true,
+        _ => false,
+    })
+}
+
 /// The finger centres back in world coordinates.
 fn setup_fingers(v: &Verifier<'_>, setup: &Setup) -> Vec<Vec2> {
     let c = v.object.reference_point();

@@ -2,21 +2,23 @@
 //! outward normals, `p_k + d n_k`, before the cage opens.
 //!
 //! 1. `d = 0` must be certified caged, else the margin is `None`.
-//! 2. Grow an upper end (`ρ/4`, doubling) until a verdict certifies an escape.
-//! 3. Bisect: a certified cage raises the lower end, a certified escape lowers the upper end; an
-//!    undecided middle splits the bracket, and each part is bisected for its own boundary (the
-//!    last caged `d` below, the first escaping `d` above).
+//! 2. Grow an upper end (`ρ/4`, doubling) until it is not certified caged.
+//! 3. Bisect the caged boundary with the upper graph alone (is `d` certified caged?).
+//! 4. From the first offset not caged, find and bisect the escape boundary with the lower graph
+//!    alone (is an escape certified?), then verify the final escaping offset once in full so
+//!    the reported bound carries a checked path.
 //!
 //! `d_t` uses the translational verdict (one slice, `δ = 0`), `d*` the SE(2) verifier; bisection
 //! verdicts run at `params.slices` without refinement, so the true margin lies in
 //! `[caged, escapes]`, a bracket about as wide as the slicing's `δ` plus the tolerance.
 //! `ω* = d*/b` when the translational margin `b` is given.
 
-use super::{Pose, TrueObject, Verdict, VerifyError, VerifyParams, Verifier};
+use super::graph::{certify, Claim};
+use super::{Pose, TrueObject, VerifyError, VerifyParams, Verifier};
 use crate::kernel::Vec2;
 use serde::{Deserialize, Serialize};
 
-/// Most doublings of the upper end before giving up on finding an escape (`ρ/4 · 2^8 = 64ρ`).
+/// Most doublings of an end before giving up (`ρ/4 · 2^8 = 64ρ`).
 const MAX_DOUBLINGS: usize = 8;
 
 /// A margin bracketed by certified verdicts.
@@ -98,24 +100,19 @@ pub fn offset_margins(
     })
 }
 
-/// The verdict at offset `d`.
-fn verdict_at(
+/// Whether `claim` is certified at offset `d`.
+fn holds(
     v: &mut Verifier<'_>,
     pushed: &dyn Fn(f64) -> Vec<Vec2>,
     start: Pose,
     translational: bool,
+    claim: Claim,
     d: f64,
-) -> Result<Verdict, VerifyError> {
-    let f = pushed(d);
-    let out = if translational {
-        v.translational(&f, start, None)?
-    } else {
-        v.verify(&f, start, None)?
-    };
-    Ok(out.verdict)
+) -> Result<bool, VerifyError> {
+    certify(v, &pushed(d), start, translational, claim)
 }
 
-/// The bracket of one margin (module doc, steps 1–3).
+/// The bracket of one margin (module doc, steps 1–4).
 fn bisect(
     v: &mut Verifier<'_>,
     pushed: &dyn Fn(f64) -> Vec<Vec2>,
@@ -125,8 +122,8 @@ fn bisect(
     let rho = v.rho();
     let tol = v.params().bisection_tolerance * rho;
     let budget = v.params().bisection_max_steps;
-    let mut at = |d: f64| verdict_at(v, pushed, start, translational, d);
-    if !at(0.0)?.is_caged() {
+    let mut caged = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Caged, d);
+    if !caged(v, 0.0)? {
         return Ok(None);
     }
     let mut out = Bracket {
@@ -134,54 +131,65 @@ fn bisect(
         escapes: None,
         verdicts: 1,
     };
-    // The lowest offset known not to be caged, and whether it is a certified escape.
+    // Step 2: an offset that is not certified caged.
     let mut open = None;
     let mut d = 0.25 * rho;
     for _ in 0..MAX_DOUBLINGS {
-        let verdict = at(d)?;
         out.verdicts += 1;
-        match verdict {
-            Verdict::Caged => out.caged = d,
-            Verdict::Escapes { .. } => {
-                out.escapes = Some(d);
-                open.get_or_insert(d);
-                break;
-            }
-            _ => {
-                open.get_or_insert(d);
-            }
+        if !caged(v, d)? {
+            open = Some(d);
+            break;
         }
+        out.caged = d;
         d *= 2.0;
     }
     let Some(mut hi) = open else {
         return Ok(Some(out));
     };
-    // Caged boundary: bisect between the last caged offset and the first one not caged.
+    // Step 3: the caged boundary.
     while hi - out.caged > tol && out.verdicts < budget {
         let mid = 0.5 * (out.caged + hi);
         out.verdicts += 1;
-        match at(mid)? {
-            Verdict::Caged => out.caged = mid,
-            Verdict::Escapes { .. } => {
-                out.escapes = Some(mid);
-                hi = mid;
-            }
-            _ => hi = mid,
+        if caged(v, mid)? {
+            out.caged = mid;
+        } else {
+            hi = mid;
         }
     }
-    // Escape boundary: bisect between the last offset not escaping and the first escape.
-    let mut lo = hi;
-    if let Some(mut e) = out.escapes {
-        while e - lo > tol && out.verdicts < budget {
-            let mid = 0.5 * (lo + e);
-            out.verdicts += 1;
-            if at(mid)?.escapes() {
-                e = mid;
-            } else {
-                lo = mid;
-            }
+    // Step 4: the escape boundary, from the first offset not caged upwards.
+    let mut escapes = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
+    let mut lo = out.caged;
+    let mut e = hi;
+    let mut found = false;
+    for _ in 0..MAX_DOUBLINGS {
+        out.verdicts += 1;
+        if escapes(v, e)? {
+            found = true;
+            break;
         }
-        out.escapes = Some(e);
+        lo = e;
+        e += (e - out.caged).max(tol) * 2.0;
     }
+    if !found {
+        return Ok(Some(out));
+    }
+    while e - lo > tol && out.verdicts < budget {
+        let mid = 0.5 * (lo + e);
+        out.verdicts += 1;
+        if escapes(v, mid)? {
+            e = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    // The reported escape carries a checked path.
+    let f = pushed(e);
+    let checked = if translational {
+        v.translational(&f, start, None)?
+    } else {
+        v.verify(&f, start, None)?
+    };
+    out.verdicts += 1;
+    out.escapes = checked.verdict.escapes().then_some(e);
     Ok(Some(out))
 }

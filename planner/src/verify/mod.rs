@@ -50,8 +50,8 @@ pub struct VerifyParams {
     /// Largest sagitta of a polygonised arc, relative to `ρ` (1e-3: a tenth of `δ` at 360
     /// slices; coarser arcs only widen the undecided band, never break soundness).
     pub arc_tolerance: f64,
-    /// Bisection stops when the bracket of a margin is narrower than this, relative to `ρ`
-    /// (1e-4).
+    /// Bisection stops when each boundary of a margin is bracketed within this, relative to `ρ`
+    /// (1e-3: a ninth of `δ` at 360 slices, below which the undecided band dominates).
     pub bisection_tolerance: f64,
     /// Most verdicts one bisection may spend (40).
     pub bisection_max_steps: usize,
@@ -67,7 +67,7 @@ impl Default for VerifyParams {
             max_slices: 2880,
             box_margin: 0.5,
             arc_tolerance: 1e-3,
-            bisection_tolerance: 1e-4,
+            bisection_tolerance: 1e-3,
             bisection_max_steps: 40,
             path_check_step: 0.5,
         }

@@ -122,7 +122,24 @@ fn cell_path(
         Target::Corners(_) => Some(&setup.corners),
         Target::Point(_) => None,
     };
-    triangulated_path(&rings, corners, a, &ends)
+    let pts = triangulated_path(&rings, corners, a, &ends)?;
+    Some(shortcut(&rings, a, pts))
+}
+
+/// Drops waypoints the straight segment from an earlier one can skip (greedy, farthest first).
+fn shortcut(rings: &[&Ring], a: [f64; 2], pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let all: Vec<[f64; 2]> = std::iter::once(a).chain(pts).collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 1 < all.len() {
+        let j = (i + 2..all.len())
+            .rev()
+            .find(|&j| segment_clear(rings, all[i], all[j]))
+            .unwrap_or(i + 1);
+        out.push(all[j]);
+        i = j;
+    }
+    out
 }
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
