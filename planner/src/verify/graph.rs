@@ -312,8 +312,9 @@ fn attempt(
     let rho = v.rho();
     let delta = delta_for(rho, m);
     let tol = v.params.arc_tolerance * rho;
+    let sigma = v.params.simplify_tolerance * rho;
     let r = v.radius;
-    let q_up = v.offsets.get(v.object, r - delta - setup.eps, Side::Upper, tol);
+    let q_up = v.offsets.get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
     let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
     let upper = up.search(setup.start, &setup.grid, cancel)?;
     stats.slices_built += up.built;
@@ -326,7 +327,7 @@ fn attempt(
         Outcome::NoStart => 0,
     };
     stats.upper_cells += upper_cells;
-    let q_lo = v.offsets.get(v.object, r + delta + setup.eps, Side::Lower, tol);
+    let q_lo = v.offsets.get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
     let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
     let lower = low.search(setup.start, &setup.grid, cancel)?;
     let verdict = match lower {
@@ -383,11 +384,12 @@ pub(crate) fn certify(
     }
     let setup = Setup::new(v, fingers, start, delta)?;
     let tol = v.params.arc_tolerance * rho;
+    let sigma = v.params.simplify_tolerance * rho;
     let (side, s) = match claim {
         Claim::Caged => (Side::Upper, v.radius - delta - setup.eps),
         Claim::Escapes => (Side::Lower, v.radius + delta + setup.eps),
     };
-    let q = v.offsets.get(v.object, s, side, tol);
+    let q = v.offsets.get(v.object, s, side, tol, sigma);
     let mut g = Graph::new(side, m, start.theta, q, setup.rel.clone());
     Ok(match (claim, g.search(setup.start, &setup.grid, None)?) {
         (Claim::Caged, Outcome::Exhausted { .. }) => true,

@@ -122,7 +122,7 @@ fn bisect(
     let rho = v.rho();
     let tol = v.params().bisection_tolerance * rho;
     let budget = v.params().bisection_max_steps;
-    let mut caged = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Caged, d);
+    let caged = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Caged, d);
     if !caged(v, 0.0)? {
         return Ok(None);
     }
@@ -157,7 +157,7 @@ fn bisect(
         }
     }
     // Step 4: the escape boundary, from the first offset not caged upwards.
-    let mut escapes = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
+    let escapes = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
     let mut lo = out.caged;
     let mut e = hi;
     let mut found = false;

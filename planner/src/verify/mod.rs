@@ -50,6 +50,9 @@ pub struct VerifyParams {
     /// Largest sagitta of a polygonised arc, relative to `ρ` (1e-3: a tenth of `δ` at 360
     /// slices; coarser arcs only widen the undecided band, never break soundness).
     pub arc_tolerance: f64,
+    /// Douglas–Peucker tolerance of the obstacles, relative to `ρ` (5e-4; each side then gives
+    /// up at most `3σ` of tightness for a few times fewer vertices; 0 keeps every vertex).
+    pub simplify_tolerance: f64,
     /// Bisection stops when each boundary of a margin is bracketed within this, relative to `ρ`
     /// (1e-3: a ninth of `δ` at 360 slices, below which the undecided band dominates).
     pub bisection_tolerance: f64,
@@ -67,6 +70,7 @@ impl Default for VerifyParams {
             max_slices: 2880,
             box_margin: 0.5,
             arc_tolerance: 1e-3,
+            simplify_tolerance: 5e-4,
             bisection_tolerance: 1e-3,
             bisection_max_steps: 40,
             path_check_step: 0.5,
@@ -88,7 +92,8 @@ pub enum ParamProblem {
         /// `max_slices`.
         max: usize,
     },
-    /// A relative length that must be positive and finite is not.
+    /// A relative length that must be positive (or, for `simplify_tolerance`, non-negative) and
+    /// finite is not.
     #[error("{name} must be positive and finite (got {value})")]
     NotPositive {
         /// Field name.
@@ -123,6 +128,12 @@ impl VerifyParams {
             if !(value.is_finite() && value > 0.0) {
                 problems.push(ParamProblem::NotPositive { name, value });
             }
+        }
+        if !(self.simplify_tolerance.is_finite() && self.simplify_tolerance >= 0.0) {
+            problems.push(ParamProblem::NotPositive {
+                name: "simplify_tolerance",
+                value: self.simplify_tolerance,
+            });
         }
         if self.bisection_max_steps == 0 {
             problems.push(ParamProblem::NoBisectionSteps);

@@ -5,17 +5,24 @@
 //! Offsets `A ⊕ B(s)` (an erosion when `s < 0`) are polygonised on a chosen side with the disc
 //! replaced by a regular `K`-gon `P`: inscribed (`P ⊆ B(s)`, for the upper graph's shrunk
 //! obstacles) or circumscribed (`P ⊇ B(s)`, for the lower graph's grown ones). Then
-//! 1. dilation: `A ⊕ P = A ∪ ⋃_edges (e ⊕ P)`, each `e ⊕ P` the convex hull of two copies of `P`;
+//! 1. dilation: `A ⊕ P = A ∪ ⋃_edges (e ⊕ P)`, each `e ⊕ P` the convex hull of two copies of `P`
+//!    (for a convex `A`, directly the Minkowski sum of two convex polygons);
 //! 2. erosion: `A ⊖ P = A \ ⋃_edges (e ⊕ P)`, with the sides swapped (removing more is smaller);
 //!
-//! both unions by `i_overlay`. The result is stored reflected about `c` (`Q = c − A'`), so finger
+//! both unions by `i_overlay`;
+//! 3. simplification: Douglas–Peucker within `σ` keeps a closed curve within `2σ` of the
+//!    original both ways (every removed chain and its chord bound a loop inside the chord's
+//!    `σ`-capsule), so the upper side offsets by `s − 2σ` and the lower by `s + 2σ` first, and
+//!    each stays on its side with fewer vertices (the slices' cost is linear in them).
+//!
+//! The result is stored reflected about `c` (`Q = c − A'`), so finger
 //! `i`'s obstacle at `θ` is `p_i − c + R(θ) Q`: rotation commutes with offsetting, so each graph
 //! offsets once and rotates per slice.
 
 use super::Side;
-use crate::hull::convex_hull;
+use crate::hull::{convex_hull, minkowski_sum};
 use crate::input::{Outline, Shape};
-use crate::kernel::{signed_area, Vec2};
+use crate::kernel::{closest_on_segment, orient2d, signed_area, Vec2};
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::single::SingleFloatOverlay;
@@ -162,8 +169,9 @@ impl TrueObject {
             .position(|&p| self.clearance(pose, p, r) < -tol)
     }
 
-    /// `A ⊕ B(s)` polygonised on `side` with arc sagitta at most `tol`, reflected about `c`.
-    pub(crate) fn offset(&self, s: f64, side: Side, tol: f64) -> Contours {
+    /// `A ⊕ B(s)` polygonised on `side` with arc sagitta at most `tol` and simplified within
+    /// `sigma` (module doc, step 3), reflected about `c`.
+    pub(crate) fn offset(&self, s: f64, side: Side, tol: f64, sigma: f64) -> Contours {
         let reflect = |v: &Vec2| self.reference - v;
         match &self.body {
             Body::Disc { radius } => {
@@ -174,10 +182,17 @@ impl TrueObject {
                 let ring = disc_polygon(Vec2::zeros(), rr, tol, side == Side::Lower);
                 vec![ring.iter().map(|v| -v).collect()]
             }
-            Body::Polygon { outer, .. } => offset_polygon(outer, s, side, tol)
-                .iter()
-                .map(|c| c.iter().map(reflect).collect())
-                .collect(),
+            Body::Polygon { outer, .. } => {
+                let shift = match side {
+                    Side::Upper => -2.0 * sigma,
+                    Side::Lower => 2.0 * sigma,
+                };
+                offset_polygon(outer, s + shift, side, tol)
+                    .iter()
+                    .map(|c| simplify_ring(c, sigma))
+                    .map(|c| c.iter().map(reflect).collect())
+                    .collect()
+            }
         }
     }
 }
@@ -185,7 +200,7 @@ impl TrueObject {
 /// Offsets computed so far, keyed by the exact radius, side and tolerance.
 #[derive(Debug, Default)]
 pub(crate) struct OffsetCache {
-    entries: Vec<((u64, Side, u64), Arc<Contours>)>,
+    entries: Vec<((u64, Side, u64, u64), Arc<Contours>)>,
 }
 
 impl OffsetCache {
@@ -196,12 +211,13 @@ impl OffsetCache {
         s: f64,
         side: Side,
         tol: f64,
+        sigma: f64,
     ) -> Arc<Contours> {
-        let key = (s.to_bits(), side, tol.to_bits());
+        let key = (s.to_bits(), side, tol.to_bits(), sigma.to_bits());
         if let Some((_, c)) = self.entries.iter().find(|(k, _)| *k == key) {
             return c.clone();
         }
-        let c = Arc::new(object.offset(s, side, tol));
+        let c = Arc::new(object.offset(s, side, tol, sigma));
         self.entries.push((key, c.clone()));
         c
     }
@@ -264,6 +280,10 @@ fn offset_polygon(outer: &[Vec2], s: f64, side: Side, tol: f64) -> Contours {
     // upper side removes a superset (circumscribed P).
     let circumscribed = (side == Side::Lower) == (s > 0.0);
     let disc = disc_polygon(Vec2::zeros(), s.abs(), tol, circumscribed);
+    if s > 0.0 && is_convex(outer) {
+        // A convex object: the Minkowski sum of two convex polygons, in linear time.
+        return vec![minkowski_sum(&convex_hull(outer), &disc)];
+    }
     let n = outer.len();
     let bands: Vec<Vec<[f64; 2]>> = (0..n)
         .map(|i| {
@@ -285,6 +305,47 @@ fn offset_polygon(outer: &[Vec2], s: f64, side: Side, tol: f64) -> Contours {
         .flatten()
         .map(|c| c.into_iter().map(|p| Vec2::new(p[0], p[1])).collect())
         .collect()
+}
+
+/// Whether a CCW ring turns left (or goes straight) at every vertex.
+fn is_convex(ring: &[Vec2]) -> bool {
+    let n = ring.len();
+    (0..n).all(|i| orient2d(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) >= 0.0)
+}
+
+/// Douglas–Peucker of a closed ring within `sigma` (distance to the chord segment); a ring
+/// that would keep fewer than three vertices is returned unchanged.
+pub(crate) fn simplify_ring(ring: &[Vec2], sigma: f64) -> Vec<Vec2> {
+    let n = ring.len();
+    if sigma <= 0.0 || n < 4 {
+        return ring.to_vec();
+    }
+    let far = (1..n)
+        .max_by(|&a, &b| (ring[a] - ring[0]).norm().total_cmp(&(ring[b] - ring[0]).norm()))
+        .unwrap_or(n / 2);
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[far] = true;
+    let mut stack = vec![(0, far), (far, n)];
+    while let Some((i, j)) = stack.pop() {
+        let (a, b) = (ring[i], ring[j % n]);
+        let worst = (i + 1..j)
+            .map(|k| (k, (ring[k] - closest_on_segment(ring[k], a, b)).norm()))
+            .max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((k, d)) = worst {
+            if d > sigma {
+                keep[k] = true;
+                stack.push((i, k));
+                stack.push((k, j));
+            }
+        }
+    }
+    let out: Vec<Vec2> = (0..n).filter(|&k| keep[k]).map(|k| ring[k]).collect();
+    if out.len() < 3 {
+        ring.to_vec()
+    } else {
+        out
+    }
 }
 
 #[cfg(test)]
@@ -322,11 +383,33 @@ mod tests {
             } else {
                 (2.0 + 2.0 * s) * (2.0 + 2.0 * s)
             };
-            let up = area(&o.offset(s, Side::Upper, tol));
-            let lo = area(&o.offset(s, Side::Lower, tol));
+            let up = area(&o.offset(s, Side::Upper, tol, 1e-3));
+            let lo = area(&o.offset(s, Side::Lower, tol, 1e-3));
             assert!(up <= exact + 1e-9 && lo >= exact - 1e-9, "s={s}: {up} {exact} {lo}");
-            assert!(lo - up < 1e-2, "s={s}: {up} {lo}");
+            assert!(lo - up < 5e-2, "s={s}: {up} {lo}");
         }
+    }
+
+    /// An L of three unit squares grown by `s`, bracketed from each side (the union path).
+    #[test]
+    fn concave_offsets_bracket_the_exact_area() {
+        let v = Vec2::new;
+        let l = Shape::polygon(
+            "L",
+            "m",
+            vec![v(0., 0.), v(2., 0.), v(2., 1.), v(1., 1.), v(1., 2.), v(0., 2.)],
+        )
+        .unwrap();
+        let o = TrueObject::new(&l);
+        let s = 0.2;
+        // Grown L: area 3, perimeter 8, five convex corners adding a quarter disc each
+        // (5πs²/4), and the reflex corner where the two edge bands overlap in an s × s square:
+        // 3 + 8s + 5πs²/4 − s².
+        let exact = 3.0 + 8.0 * s + 1.25 * PI * s * s - s * s;
+        let up = area(&o.offset(s, Side::Upper, 1e-4, 0.0));
+        let lo = area(&o.offset(s, Side::Lower, 1e-4, 0.0));
+        assert!(up <= exact + 1e-9 && lo >= exact - 1e-9, "{up} {exact} {lo}");
+        assert!(lo - up < 1e-2, "{up} {lo}");
     }
 
     #[test]
