@@ -376,7 +376,11 @@ pub(crate) fn certify(
 ) -> Result<bool, VerifyError> {
     check_input(fingers, start)?;
     let rho = v.rho();
-    let m = if one_slice { 1 } else { v.params.slices };
+    let m = if one_slice || v.object.is_disc() {
+        1
+    } else {
+        v.params.slices
+    };
     let delta = delta_for(rho, m);
     let contact = CONTACT_REL_TOL * rho;
     if v.object.overlapping_finger(start, fingers, v.radius, contact).is_some() {

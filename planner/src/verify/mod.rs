@@ -54,7 +54,7 @@ pub struct VerifyParams {
     /// up at most `3σ` of tightness for a few times fewer vertices; 0 keeps every vertex).
     pub simplify_tolerance: f64,
     /// Bisection stops when each boundary of a margin is bracketed within this, relative to `ρ`
-    /// (1e-3: a ninth of `δ` at 360 slices, below which the undecided band dominates).
+    /// (2e-3: a quarter of `δ` at 360 slices, below which the undecided band dominates).
     pub bisection_tolerance: f64,
     /// Most verdicts one bisection may spend (40).
     pub bisection_max_steps: usize,
@@ -71,7 +71,7 @@ impl Default for VerifyParams {
             box_margin: 0.5,
             arc_tolerance: 1e-3,
             simplify_tolerance: 5e-4,
-            bisection_tolerance: 1e-3,
+            bisection_tolerance: 2e-3,
             bisection_max_steps: 40,
             path_check_step: 0.5,
         }
