@@ -395,11 +395,10 @@ pub(crate) fn certify(
     };
     let q = v.offsets.get(v.object, s, side, tol, sigma);
     let mut g = Graph::new(side, m, start.theta, q, setup.rel.clone());
-    Ok(match (claim, g.search(setup.start, &setup.grid, None)?) {
-        (Claim::Caged, Outcome::Exhausted { .. }) => true,
-        (Claim::Escapes, Outcome::Reached { .. }) => true,
-        _ => false,
-    })
+    Ok(matches!(
+        (claim, g.search(setup.start, &setup.grid, None)?),
+        (Claim::Caged, Outcome::Exhausted { .. }) | (Claim::Escapes, Outcome::Reached { .. })
+    ))
 }
 
 /// The finger centres back in world coordinates.

@@ -41,7 +41,7 @@ const MAX_DISC_VERTICES: usize = 4096;
 enum Body {
     Polygon {
         outer: Vec<Vec2>,
-        boundary: Polyline,
+        boundary: Box<Polyline>,
         glam: Vec<parry2d::math::Vector>,
     },
     Disc {
@@ -85,7 +85,7 @@ impl TrueObject {
             .collect();
         let n = outer.len() as u32;
         let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
-        let boundary = Polyline::new(glam.clone(), Some(indices));
+        let boundary = Box::new(Polyline::new(glam.clone(), Some(indices)));
         Self {
             body: Body::Polygon {
                 outer,
@@ -197,10 +197,13 @@ impl TrueObject {
     }
 }
 
+/// The exact bits of an offset's radius, its side, arc tolerance and simplification.
+type OffsetKey = (u64, Side, u64, u64);
+
 /// Offsets computed so far, keyed by the exact radius, side and tolerance.
 #[derive(Debug, Default)]
 pub(crate) struct OffsetCache {
-    entries: Vec<((u64, Side, u64, u64), Arc<Contours>)>,
+    entries: Vec<(OffsetKey, Arc<Contours>)>,
 }
 
 impl OffsetCache {
