@@ -11,7 +11,8 @@
 //! `d_t` uses the translational verdict (one slice, `δ = 0`), `d*` the SE(2) verifier; bisection
 //! verdicts run at `params.slices` without refinement, so the true margin lies in
 //! `[caged, escapes]`, a bracket about as wide as the slicing's `δ` plus the tolerance.
-//! `ω* = d*/b` when the translational margin `b` is given.
+//! `ω* = d*/b` when the translational margin `b` is given. `d_t` and `d*` are bisected on two
+//! threads.
 
 use super::graph::{certify, Claim};
 use super::{Pose, TrueObject, VerifyError, VerifyParams, Verifier};
@@ -83,12 +84,21 @@ pub fn offset_margins(
         max_slices: params.slices,
         ..params.clone()
     };
-    let mut v = Verifier::new(object, finger_radius, &flat)?;
     let pushed = |d: f64| -> Vec<Vec2> {
         fingers.iter().zip(&units).map(|(p, n)| p + n * d).collect()
     };
-    let d_t = bisect(&mut v, &pushed, start, true)?;
-    let d_star = bisect(&mut v, &pushed, start, false)?;
+    // The two margins are independent: one thread each (same results as in sequence).
+    let margin = |translational: bool| -> Result<Option<Bracket>, VerifyError> {
+        let mut v = Verifier::new(object, finger_radius, &flat)?;
+        bisect(&mut v, &pushed, start, translational)
+    };
+    let (d_t, d_star) = std::thread::scope(|s| {
+        let t = s.spawn(|| margin(true));
+        let star = margin(false);
+        (t.join(), star)
+    });
+    let d_t = d_t.map_err(|_| VerifyError::BadInput("margin thread panicked".into()))??;
+    let d_star = d_star?;
     let omega_star = match (&d_star, b) {
         (Some(d), Some(b)) if b > 0.0 => Some(d.caged / b),
         _ => None,
