@@ -43,5 +43,6 @@ pub mod rng;
 pub mod search;
 pub mod tau;
 pub mod units;
+pub mod verify;
 
 pub use kernel::Vec2;
