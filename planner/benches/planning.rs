@@ -58,7 +58,9 @@ fn exact_1000(c: &mut Criterion) {
     g.bench_function("polygon_1000_n4", |bch| {
         bch.iter(|| {
             let m = exact::max_margin(black_box(&t), 4, &()).unwrap().unwrap();
-            exact::min_scatter(&t, 4, 0.5 * m.margin, &()).unwrap().unwrap()
+            exact::min_scatter(&t, 4, 0.5 * m.margin, &())
+                .unwrap()
+                .unwrap()
         })
     });
     g.finish();

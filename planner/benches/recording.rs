@@ -12,11 +12,11 @@
 //! every generation.
 
 use caging_planner::boundary::BoundaryCloud;
+use caging_planner::convexify::Convexified;
 use caging_planner::etplanning::Attempt;
 use caging_planner::hull::RoundedConvex;
 use caging_planner::input::{builtin, Shape};
 use caging_planner::pivots::Pivots;
-use caging_planner::convexify::Convexified;
 use caging_planner::plan::{plan, plan_with_recorder, PlanParams, PlanReport};
 use caging_planner::recorder::Recorder;
 use caging_planner::rrd::RrdRecorder;

@@ -21,7 +21,10 @@ fn superellipse(n: usize) -> Shape {
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / n as f64;
             let (s, c) = t.sin_cos();
-            Vec2::new(A * c.signum() * c.abs().sqrt(), B * s.signum() * s.abs().sqrt())
+            Vec2::new(
+                A * c.signum() * c.abs().sqrt(),
+                B * s.signum() * s.abs().sqrt(),
+            )
         })
         .collect();
     Shape::polygon("superellipse", "m", pts).unwrap()
@@ -50,8 +53,18 @@ fn verdicts(c: &mut Criterion) {
     for (name, d, caged) in [("caged", 0.005, true), ("escapes", 0.03, false)] {
         let (f, _) = fingers(d);
         let out = verify::verify(&obj, &f, R, Pose::default(), &params).unwrap();
-        assert_eq!(out.verdict.is_caged(), caged, "{name}: {:?}", out.verdict.name());
-        assert_eq!(out.verdict.escapes(), !caged, "{name}: {:?}", out.verdict.name());
+        assert_eq!(
+            out.verdict.is_caged(),
+            caged,
+            "{name}: {:?}",
+            out.verdict.name()
+        );
+        assert_eq!(
+            out.verdict.escapes(),
+            !caged,
+            "{name}: {:?}",
+            out.verdict.name()
+        );
         eprintln!("{name}: {:?}", out.stats);
         g.bench_function(format!("verdict_m360_{name}"), |b| {
             b.iter(|| verify::verify(&obj, black_box(&f), R, Pose::default(), &params))

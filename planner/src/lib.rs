@@ -30,18 +30,19 @@ pub mod hull;
 pub mod input;
 pub mod kernel;
 pub mod margin;
-pub mod pivots;
 pub mod outcome;
 pub mod params;
+pub mod pivots;
 pub mod plan;
 pub mod recorder;
-#[cfg(feature = "rerun")]
-pub mod rrd;
 pub mod replay;
 pub mod report;
 pub mod rng;
+#[cfg(feature = "rerun")]
+pub mod rrd;
 pub mod search;
 pub mod tau;
+pub mod tunables;
 pub mod units;
 pub mod verify;
 

@@ -180,7 +180,9 @@ impl PlanParams {
 
     /// Most pivots whose tables fit in [`PlanParams::memory_limit`].
     pub fn max_pivots(&self) -> usize {
-        ((self.memory_limit / TABLE_BYTES_PER_PAIR) as f64).sqrt().floor() as usize
+        ((self.memory_limit / TABLE_BYTES_PER_PAIR) as f64)
+            .sqrt()
+            .floor() as usize
     }
 
     /// Checks every range before any work, against `shape` (the τ rule may need its units),

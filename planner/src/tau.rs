@@ -24,7 +24,6 @@ pub fn paper_tau_abs_px2(boundary_length_px: f64) -> f64 {
     PAPER_TAU_ABS_STEPS * boundary_length_px / PAPER_PIVOTS
 }
 
-
 /// How τ is computed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "rule", rename_all = "snake_case")]
@@ -80,9 +79,7 @@ pub struct Threshold {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TauError {
     /// The paper rule needs pixels per unit and the units say nothing about it.
-    #[error(
-        "the paper τ rule needs a sensor resolution (pixels per unit) for shapes in `{0}`"
-    )]
+    #[error("the paper τ rule needs a sensor resolution (pixels per unit) for shapes in `{0}`")]
     NeedsResolution(Units),
     /// The relative rule's `alpha` is outside `[0, 1)`.
     #[error("τ alpha {0} must be in [0, 1)")]
@@ -116,7 +113,9 @@ impl TauRule {
     /// Checks the rule's numbers (whatever the shape).
     pub fn validate_numbers(&self) -> Result<(), TauError> {
         match self {
-            TauRule::Relative { alpha, .. } if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) => {
+            TauRule::Relative { alpha, .. }
+                if !(alpha.is_finite() && (0.0..1.0).contains(alpha)) =>
+            {
                 Err(TauError::Alpha(*alpha))
             }
             TauRule::Relative { min_fraction, .. }

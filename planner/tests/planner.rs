@@ -532,7 +532,11 @@ fn plan_json_reproduces_every_margin_from_the_file_alone() {
         let d = body.difference_body();
         let res = back.result.expect("caged");
         let n = res.fingers.len();
-        let pos: Vec<Vec2> = res.fingers.iter().map(|f| v(f.position[0], f.position[1])).collect();
+        let pos: Vec<Vec2> = res
+            .fingers
+            .iter()
+            .map(|f| v(f.position[0], f.position[1]))
+            .collect();
         for k in 0..n {
             let e = d.depth(pos[(k + 1) % n] - pos[k]);
             assert!(
@@ -541,9 +545,16 @@ fn plan_json_reproduces_every_margin_from_the_file_alone() {
                 shape.name(),
                 res.pair_slacks[k]
             );
-            assert!(body.depth(pos[k]).abs() <= 1e-12 * body.perimeter(), "finger on the body");
+            assert!(
+                body.depth(pos[k]).abs() <= 1e-12 * body.perimeter(),
+                "finger on the body"
+            );
         }
-        let b = res.pair_slacks.iter().copied().fold(f64::INFINITY, f64::min);
+        let b = res
+            .pair_slacks
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         assert_eq!(b, res.margin);
     }
 }

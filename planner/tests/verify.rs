@@ -103,7 +103,10 @@ fn ends_clear(obj: &TrueObject, fingers: &[Vec2], r: f64, path: &[Pose]) {
     let last = *path.last().unwrap();
     let hull = RoundedConvex::polygon(convex_hull(fingers)).grown(r);
     for p in obj.outline_at(last, 64) {
-        assert!(hull.depth(p) < 0.0, "end pose {last:?} touches the fingers' hull");
+        assert!(
+            hull.depth(p) < 0.0,
+            "end pose {last:?} touches the fingers' hull"
+        );
     }
     assert_eq!(path[0], Pose::default());
 }
@@ -142,7 +145,10 @@ fn square_verdicts_on_each_side_of_both_thresholds() {
     let path = path_of(&out);
     ends_clear(&obj, &f, r, path);
     assert!(recheck(&obj, &f, r, path, out.delta / 10.0) > -1e-9);
-    assert!(path.iter().any(|q| q.theta.abs() > 0.3), "the escape must turn");
+    assert!(
+        path.iter().any(|q| q.theta.abs() > 0.3),
+        "the escape must turn"
+    );
     // Translation: the threshold is sharp up to the arc and simplification tolerances
     // (≤ 2.5e-3 ρ together), so 0.01 ρ on each side.
     assert!(at(d_t - 0.01 * rho, false).0.verdict.is_caged());
@@ -168,16 +174,30 @@ fn square_margins_give_omega_star_root_two_minus_one() {
     let rho = obj.rho(r);
     let (f, n) = square_fingers(l, r, 0.0);
     let b = l / 2.0 + r;
-    let m = offset_margins(&obj, &f, &n, r, Pose::default(), Some(b), &VerifyParams::default())
-        .unwrap();
+    let m = offset_margins(
+        &obj,
+        &f,
+        &n,
+        r,
+        Pose::default(),
+        Some(b),
+        &VerifyParams::default(),
+    )
+    .unwrap();
     let d_t = m.d_t.unwrap();
     let d_star = m.d_star.unwrap();
     let exact_t = l / 2.0 + (SQRT_2 - 1.0) * r;
     let exact_star = (SQRT_2 - 1.0) * b;
     let dl = delta(rho, 360);
-    assert!(d_t.caged <= exact_t && exact_t <= d_t.escapes.unwrap(), "{d_t:?}");
+    assert!(
+        d_t.caged <= exact_t && exact_t <= d_t.escapes.unwrap(),
+        "{d_t:?}"
+    );
     assert!(d_t.escapes.unwrap() - d_t.caged < 0.01 * rho, "{d_t:?}");
-    assert!(d_star.caged <= exact_star && exact_star <= d_star.escapes.unwrap(), "{d_star:?}");
+    assert!(
+        d_star.caged <= exact_star && exact_star <= d_star.escapes.unwrap(),
+        "{d_star:?}"
+    );
     assert!(exact_star - d_star.caged < 3.0 * dl, "{d_star:?}");
     let omega = m.omega_star.unwrap();
     assert!((omega - (SQRT_2 - 1.0)).abs() < 3.0 * dl / b, "{omega}");
@@ -194,9 +214,15 @@ fn paper_rectangle_is_open_at_half_and_caged_at_quarter() {
     let b = 0.06;
     let p = VerifyParams::default();
     let (f, _) = square_fingers(0.1, r, 0.5 * b);
-    assert!(verify::verify(&obj, &f, r, Pose::default(), &p).unwrap().verdict.escapes());
+    assert!(verify::verify(&obj, &f, r, Pose::default(), &p)
+        .unwrap()
+        .verdict
+        .escapes());
     let (f, _) = square_fingers(0.1, r, 0.25 * b);
-    assert!(verify::verify(&obj, &f, r, Pose::default(), &p).unwrap().verdict.is_caged());
+    assert!(verify::verify(&obj, &f, r, Pose::default(), &p)
+        .unwrap()
+        .verdict
+        .is_caged());
 }
 
 /// A disc of radius R with three fingers at 120°, centres at `a = R + r + d`: the disc leaves
@@ -213,13 +239,24 @@ fn disc_d_star_equals_d_t() {
         })
         .collect();
     let f: Vec<Vec2> = n.iter().map(|n| n * (rr + r)).collect();
-    let m = offset_margins(&obj, &f, &n, r, Pose::default(), None, &VerifyParams::default())
-        .unwrap();
+    let m = offset_margins(
+        &obj,
+        &f,
+        &n,
+        r,
+        Pose::default(),
+        None,
+        &VerifyParams::default(),
+    )
+    .unwrap();
     let (d_t, d_star) = (m.d_t.unwrap(), m.d_star.unwrap());
     assert_eq!(d_t.caged.to_bits(), d_star.caged.to_bits());
     assert_eq!(d_t.escapes, d_star.escapes);
     let exact = (rr + r) * (2.0 / 3f64.sqrt() - 1.0);
-    assert!(d_t.caged <= exact && exact <= d_t.escapes.unwrap(), "{d_t:?} vs {exact}");
+    assert!(
+        d_t.caged <= exact && exact <= d_t.escapes.unwrap(),
+        "{d_t:?} vs {exact}"
+    );
     assert!(d_t.escapes.unwrap() - d_t.caged < 0.01 * obj.rho(r));
 }
 
@@ -250,7 +287,11 @@ fn random_case(rng: &mut Rng, r: f64) -> (Shape, Vec<Vec2>, Vec<Vec2>) {
         fingers.push((a + b) * 0.5 + nrm * (r + rng.uniform(0.0, 0.03)));
         normals.push(nrm);
     }
-    (Shape::polygon("random", "m", hull).unwrap(), fingers, normals)
+    (
+        Shape::polygon("random", "m", hull).unwrap(),
+        fingers,
+        normals,
+    )
 }
 
 /// DESIGN §2 for convex targets: translationally caged exactly when the fingers' breaking
@@ -274,7 +315,12 @@ fn translational_verdict_agrees_with_the_margin_on_convex_targets() {
             continue;
         }
         let out = verify::translational(&obj, &f, r, Pose::default(), &p).unwrap();
-        assert_eq!(out.verdict.is_caged(), b > 0.0, "case {case}: b = {b}, {:?}", out.verdict);
+        assert_eq!(
+            out.verdict.is_caged(),
+            b > 0.0,
+            "case {case}: b = {b}, {:?}",
+            out.verdict
+        );
         assert_eq!(out.verdict.escapes(), b < 0.0, "case {case}: b = {b}");
         if b > 0.0 {
             caged += 1;
@@ -286,7 +332,8 @@ fn translational_verdict_agrees_with_the_margin_on_convex_targets() {
 }
 
 fn dejavu_c() -> Shape {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/dejavu_C.json");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/dejavu_C.json");
     load_shape(&path).unwrap()
 }
 
@@ -301,7 +348,9 @@ fn concave_c_hull_says_caged_but_it_escapes_and_a_finger_inside_cages_it() {
     let obj = TrueObject::new(&shape);
     let ring = shape.outer_polygon(0);
     let hull = convex_hull(&ring);
-    let (lo, hi) = ring.iter().fold((ring[0], ring[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let (lo, hi) = ring
+        .iter()
+        .fold((ring[0], ring[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let mid = (lo + hi) * 0.5;
     let r = 0.02;
     let c = r + 0.01;
@@ -312,8 +361,12 @@ fn concave_c_hull_says_caged_but_it_escapes_and_a_finger_inside_cages_it() {
         v(mid.x, lo.y - c),
     ];
     let n: Vec<Vec2> = AXES.iter().map(|&(x, y)| v(x, y)).collect();
-    let d = RoundedConvex::polygon(hull).difference_body().grown(2.0 * r);
-    let b = evaluate_positions(&d, &f, &n, ScatterKind::Perimeter).margin.unwrap();
+    let d = RoundedConvex::polygon(hull)
+        .difference_body()
+        .grown(2.0 * r);
+    let b = evaluate_positions(&d, &f, &n, ScatterKind::Perimeter)
+        .margin
+        .unwrap();
     assert!(b > 0.0, "hull margin {b}");
     let p = VerifyParams::default();
     let out = verify::verify(&obj, &f, r, Pose::default(), &p).unwrap();
@@ -405,7 +458,9 @@ fn undecided_shrinks_as_slices_grow() {
     let d_star = (SQRT_2 - 1.0) * (l / 2.0 + r);
     let dl = delta(obj.rho(r), 90);
     let mut rng = Rng::new(7);
-    let ds: Vec<f64> = (0..8).map(|_| d_star + rng.uniform(-1.5, 1.5) * dl).collect();
+    let ds: Vec<f64> = (0..8)
+        .map(|_| d_star + rng.uniform(-1.5, 1.5) * dl)
+        .collect();
     let count = |m: usize| {
         ds.iter()
             .filter(|&&d| {
@@ -416,7 +471,10 @@ fn undecided_shrinks_as_slices_grow() {
             .count()
     };
     let (a, b, c) = (count(90), count(180), count(360));
-    assert!(a >= b && b >= c && c < a, "undecided at 90/180/360: {a} {b} {c}");
+    assert!(
+        a >= b && b >= c && c < a,
+        "undecided at 90/180/360: {a} {b} {c}"
+    );
 }
 
 /// Rotating and translating the whole problem (object and fingers) keeps the verdicts.
@@ -444,10 +502,17 @@ fn seeded_runs_are_bit_identical() {
     let obj = TrueObject::new(&shape);
     let r = 0.02;
     let ring = shape.outer_polygon(0);
-    let (lo, hi) = ring.iter().fold((ring[0], ring[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let (lo, hi) = ring
+        .iter()
+        .fold((ring[0], ring[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let mid = (lo + hi) * 0.5;
     let c = r + 0.01;
-    let f = vec![v(hi.x + c, mid.y), v(mid.x, hi.y + c), v(lo.x - c, mid.y), v(mid.x, lo.y - c)];
+    let f = vec![
+        v(hi.x + c, mid.y),
+        v(mid.x, hi.y + c),
+        v(lo.x - c, mid.y),
+        v(mid.x, lo.y - c),
+    ];
     let run = || verify::verify(&obj, &f, r, Pose::default(), &VerifyParams::default()).unwrap();
     let (a, b) = (run(), run());
     let bits = |o: &verify::Verification| -> Vec<u64> {
@@ -471,7 +536,10 @@ fn bad_input_is_reported() {
     assert_eq!(out.verdict, Verdict::Collides { finger: 2 });
     // Touching is not overlap.
     let touching = square_fingers(l, r, 0.0).0;
-    assert!(verify::verify(&obj, &touching, r, Pose::default(), &p).unwrap().verdict.is_caged());
+    assert!(verify::verify(&obj, &touching, r, Pose::default(), &p)
+        .unwrap()
+        .verdict
+        .is_caged());
     assert_eq!(
         verify::verify(&obj, &[v(1.0, 0.0)], r, Pose::default(), &p).unwrap_err(),
         VerifyError::TooFewFingers(1)

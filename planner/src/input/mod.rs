@@ -9,8 +9,8 @@ mod json;
 pub mod mask;
 mod validate;
 
-pub use error::{InputError, Problem};
 pub use crate::units::Units;
+pub use error::{InputError, Problem};
 pub use validate::validate_ring;
 
 use crate::kernel::Vec2;

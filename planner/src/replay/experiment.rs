@@ -248,7 +248,6 @@ pub struct ResolutionRow {
     pub tally: Tally,
 }
 
-
 /// What one resolution trial produced: boundary points, margin (shape units), outcome.
 type ResolutionTrial = (usize, Option<f64>, Option<ReplayOutcome>);
 
@@ -261,7 +260,8 @@ pub fn resolution(
     let per_cm = shape.units().per_cm().ok_or_else(|| {
         ReplayError::Params(format!(
             "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            shape.name(), shape.units()
+            shape.name(),
+            shape.units()
         ))
     })?;
     for &r in &params.px_per_cm {

@@ -81,7 +81,8 @@ fn object_model(shape: &Shape, scale: f64) -> Result<ObjectModel, ReplayError> {
             let pts: Vec<RVec> = local_outline.iter().map(|&p| rv(p)).collect();
             let hull = crate::hull::convex_hull(&local_outline);
             let area = signed_area(&local_outline);
-            if (signed_area(&hull) - area).abs() <= crate::kernel::CONVEX_AREA_REL_TOL * area.abs() {
+            if (signed_area(&hull) - area).abs() <= crate::kernel::CONVEX_AREA_REL_TOL * area.abs()
+            {
                 SharedShape::convex_hull(&pts).ok_or_else(|| fail("degenerate convex hull"))?
             } else {
                 let mesh = TriMesh::from_polygon(pts).ok_or_else(|| fail("ear clipping failed"))?;

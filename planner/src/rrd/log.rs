@@ -6,13 +6,13 @@ use super::palette::{
     finger_color, BOUNDARY_COLOR, DIFFERENCE_BODY_COLOR, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR,
 };
 use crate::boundary::BoundaryCloud;
+use crate::convexify::Convexified;
 use crate::etplanning::Attempt;
 use crate::hull::RoundedConvex;
 use crate::input::{Outline, Shape};
 use crate::kernel::Vec2;
-use crate::pivots::Pivots;
-use crate::convexify::Convexified;
 use crate::outcome::PlanGeometry;
+use crate::pivots::Pivots;
 use crate::recorder::{ReplayFrame, Stage};
 use crate::search::ga::GenerationReport;
 use rerun::components::{Radius, TextLogLevel};

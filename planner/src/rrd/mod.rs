@@ -23,12 +23,12 @@ mod sink;
 pub use palette::finger_color;
 
 use crate::boundary::BoundaryCloud;
+use crate::convexify::Convexified;
 use crate::etplanning::{Attempt, AttemptObserver};
 use crate::hull::RoundedConvex;
 use crate::input::Shape;
-use crate::pivots::Pivots;
-use crate::convexify::Convexified;
 use crate::outcome::PlanReport;
+use crate::pivots::Pivots;
 use crate::recorder::{Recorder, ReplayFrame};
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;

@@ -15,8 +15,8 @@
 
 use super::object::Contours;
 use super::slices::{Engine, Grid, Location, Slice};
-use super::{check_input, path, Pose, SearchStats, Side, Verdict, Verification, Verifier};
 use super::VerifyError;
+use super::{check_input, path, Pose, SearchStats, Side, Verdict, Verification, Verifier};
 use crate::kernel::{Vec2, CONTACT_REL_TOL, VERIFY_SNAP_UNITS};
 use std::collections::{HashMap, VecDeque};
 use std::f64::consts::{PI, TAU};
@@ -282,7 +282,10 @@ pub(crate) fn decide(
         stats: SearchStats::default(),
     };
     let contact = CONTACT_REL_TOL * rho;
-    if let Some(finger) = v.object.overlapping_finger(start, fingers, v.radius, contact) {
+    if let Some(finger) = v
+        .object
+        .overlapping_finger(start, fingers, v.radius, contact)
+    {
         out.verdict = Verdict::Collides { finger };
         return Ok(out);
     }
@@ -314,7 +317,9 @@ fn attempt(
     let tol = v.params.arc_tolerance * rho;
     let sigma = v.params.simplify_tolerance * rho;
     let r = v.radius;
-    let q_up = v.offsets.get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
+    let q_up = v
+        .offsets
+        .get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
     let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
     let upper = up.search(setup.start, &setup.grid, cancel)?;
     stats.slices_built += up.built;
@@ -327,7 +332,9 @@ fn attempt(
         Outcome::NoStart => 0,
     };
     stats.upper_cells += upper_cells;
-    let q_lo = v.offsets.get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
+    let q_lo = v
+        .offsets
+        .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
     let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
     let lower = low.search(setup.start, &setup.grid, cancel)?;
     let verdict = match lower {
@@ -383,7 +390,10 @@ pub(crate) fn certify(
     };
     let delta = delta_for(rho, m);
     let contact = CONTACT_REL_TOL * rho;
-    if v.object.overlapping_finger(start, fingers, v.radius, contact).is_some() {
+    if v.object
+        .overlapping_finger(start, fingers, v.radius, contact)
+        .is_some()
+    {
         return Ok(false);
     }
     let setup = Setup::new(v, fingers, start, delta)?;

@@ -15,7 +15,7 @@
 //! threads.
 
 use super::graph::{certify, Claim};
-use super::{Pose, TrueObject, VerifyError, VerifyParams, Verifier};
+use super::{Pose, TrueObject, Verifier, VerifyError, VerifyParams};
 use crate::kernel::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -76,7 +76,10 @@ pub fn offset_margins(
             if len.is_finite() && len > 0.0 {
                 Ok(n / len)
             } else {
-                Err(VerifyError::BadInput(format!("normal {i} is ({}, {})", n.x, n.y)))
+                Err(VerifyError::BadInput(format!(
+                    "normal {i} is ({}, {})",
+                    n.x, n.y
+                )))
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -84,9 +87,8 @@ pub fn offset_margins(
         max_slices: params.slices,
         ..params.clone()
     };
-    let pushed = |d: f64| -> Vec<Vec2> {
-        fingers.iter().zip(&units).map(|(p, n)| p + n * d).collect()
-    };
+    let pushed =
+        |d: f64| -> Vec<Vec2> { fingers.iter().zip(&units).map(|(p, n)| p + n * d).collect() };
     // The two margins are independent: one thread each (same results as in sequence).
     let margin = |translational: bool| -> Result<Option<Bracket>, VerifyError> {
         let mut v = Verifier::new(object, finger_radius, &flat)?;
@@ -167,7 +169,8 @@ fn bisect(
         }
     }
     // Step 4: the escape boundary, from the first offset not caged upwards.
-    let escapes = |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
+    let escapes =
+        |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
     let mut lo = out.caged;
     let mut e = hi;
     let mut found = false;

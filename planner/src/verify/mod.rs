@@ -299,7 +299,10 @@ pub enum VerifyError {
 }
 
 fn list(p: &[ParamProblem]) -> String {
-    p.iter().map(|p| p.to_string()).collect::<Vec<_>>().join("; ")
+    p.iter()
+        .map(|p| p.to_string())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Which graph a computation serves.
@@ -421,7 +424,10 @@ pub(crate) fn check_input(fingers: &[Vec2], start: Pose) -> Result<(), VerifyErr
         .enumerate()
         .find(|(_, p)| !(p.x.is_finite() && p.y.is_finite()))
     {
-        return Err(VerifyError::BadInput(format!("finger {i} at ({}, {})", p.x, p.y)));
+        return Err(VerifyError::BadInput(format!(
+            "finger {i} at ({}, {})",
+            p.x, p.y
+        )));
     }
     if !start.is_finite() {
         return Err(VerifyError::BadInput(format!("start pose {start:?}")));

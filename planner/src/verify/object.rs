@@ -299,7 +299,11 @@ fn offset_polygon(outer: &[Vec2], s: f64, side: Side, tol: f64) -> Contours {
     let shapes = if s > 0.0 {
         let mut all = bands;
         all.push(object);
-        all.overlay(&Vec::<[f64; 2]>::new(), OverlayRule::Union, FillRule::NonZero)
+        all.overlay(
+            &Vec::<[f64; 2]>::new(),
+            OverlayRule::Union,
+            FillRule::NonZero,
+        )
     } else {
         vec![object].overlay(&bands, OverlayRule::Difference, FillRule::NonZero)
     };
@@ -324,7 +328,11 @@ pub(crate) fn simplify_ring(ring: &[Vec2], sigma: f64) -> Vec<Vec2> {
         return ring.to_vec();
     }
     let far = (1..n)
-        .max_by(|&a, &b| (ring[a] - ring[0]).norm().total_cmp(&(ring[b] - ring[0]).norm()))
+        .max_by(|&a, &b| {
+            (ring[a] - ring[0])
+                .norm()
+                .total_cmp(&(ring[b] - ring[0]).norm())
+        })
         .unwrap_or(n / 2);
     let mut keep = vec![false; n];
     keep[0] = true;
@@ -388,7 +396,10 @@ mod tests {
             };
             let up = area(&o.offset(s, Side::Upper, tol, 1e-3));
             let lo = area(&o.offset(s, Side::Lower, tol, 1e-3));
-            assert!(up <= exact + 1e-9 && lo >= exact - 1e-9, "s={s}: {up} {exact} {lo}");
+            assert!(
+                up <= exact + 1e-9 && lo >= exact - 1e-9,
+                "s={s}: {up} {exact} {lo}"
+            );
             assert!(lo - up < 5e-2, "s={s}: {up} {lo}");
         }
     }
@@ -400,7 +411,14 @@ mod tests {
         let l = Shape::polygon(
             "L",
             "m",
-            vec![v(0., 0.), v(2., 0.), v(2., 1.), v(1., 1.), v(1., 2.), v(0., 2.)],
+            vec![
+                v(0., 0.),
+                v(2., 0.),
+                v(2., 1.),
+                v(1., 1.),
+                v(1., 2.),
+                v(0., 2.),
+            ],
         )
         .unwrap();
         let o = TrueObject::new(&l);
@@ -411,7 +429,10 @@ mod tests {
         let exact = 3.0 + 8.0 * s + 1.25 * PI * s * s - s * s;
         let up = area(&o.offset(s, Side::Upper, 1e-4, 0.0));
         let lo = area(&o.offset(s, Side::Lower, 1e-4, 0.0));
-        assert!(up <= exact + 1e-9 && lo >= exact - 1e-9, "{up} {exact} {lo}");
+        assert!(
+            up <= exact + 1e-9 && lo >= exact - 1e-9,
+            "{up} {exact} {lo}"
+        );
         assert!(lo - up < 1e-2, "{up} {lo}");
     }
 

@@ -72,8 +72,14 @@ pub(crate) fn escape_path(
     }
     let last = &nodes[goal];
     let slice = graph.slice(last.k, grid, cancel)?;
-    for q in cell_path(slice, Location::Outside, cur, Target::Corners(&setup.corners), setup)
-        .ok_or(VerifyError::PathNotFound { slice: last.k })?
+    for q in cell_path(
+        slice,
+        Location::Outside,
+        cur,
+        Target::Corners(&setup.corners),
+        setup,
+    )
+    .ok_or(VerifyError::PathNotFound { slice: last.k })?
     {
         poses.push(to_pose(q, theta));
     }
@@ -154,7 +160,10 @@ fn triangulate(rings: &[&Ring], corners: Option<&[[f64; 2]; 4]>) -> Option<Cdt> 
     for ring in rings {
         let base = vertices.len();
         let n = ring.len();
-        vertices.extend(ring.iter().map(|p| Point2::new(f64::from(p.x), f64::from(p.y))));
+        vertices.extend(
+            ring.iter()
+                .map(|p| Point2::new(f64::from(p.x), f64::from(p.y))),
+        );
         edges.extend((0..n).map(|i| [base + i, base + (i + 1) % n]));
     }
     Cdt::try_bulk_load_cdt(vertices, edges, |_| {}).ok()
@@ -166,7 +175,10 @@ fn face_at(cdt: &Cdt, p: [f64; 2]) -> Option<FixedFace> {
         PositionInTriangulation::OnFace(f) => Some(f),
         PositionInTriangulation::OnEdge(e) => {
             let e = cdt.directed_edge(e);
-            e.face().as_inner().or(e.rev().face().as_inner()).map(|f| f.fix())
+            e.face()
+                .as_inner()
+                .or(e.rev().face().as_inner())
+                .map(|f| f.fix())
         }
         PositionInTriangulation::OnVertex(v) => cdt
             .vertex(v)

@@ -227,10 +227,7 @@ impl Slice {
                 cells[k].islands.push(i);
             }
         }
-        Self {
-            contours,
-            cells,
-        }
+        Self { contours, cells }
     }
 
     /// Where the grid-space point `q` lies.
@@ -384,7 +381,12 @@ mod tests {
 
     fn square_ring(cx: f64, cy: f64, h: f64) -> Vec<Vec2> {
         let v = Vec2::new;
-        vec![v(cx - h, cy - h), v(cx + h, cy - h), v(cx + h, cy + h), v(cx - h, cy + h)]
+        vec![
+            v(cx - h, cy - h),
+            v(cx + h, cy - h),
+            v(cx + h, cy + h),
+            v(cx - h, cy + h),
+        ]
     }
 
     /// Four unit squares at (±1.5, 0), (0, ±1.5) of half-side 1 overlap pairwise at the
@@ -405,8 +407,14 @@ mod tests {
         let hole_area = s.contours[s.cells[0].hole].area * grid.unit() * grid.unit();
         assert!((hole_area - 1.0).abs() < 1e-12, "{hole_area}");
         assert_eq!(s.locate(grid.to_space(Vec2::zeros())), Location::Cell(0));
-        assert_eq!(s.locate(grid.to_space(Vec2::new(1.5, 0.0))), Location::Obstacle);
-        assert_eq!(s.locate(grid.to_space(Vec2::new(3.0, 3.0))), Location::Outside);
+        assert_eq!(
+            s.locate(grid.to_space(Vec2::new(1.5, 0.0))),
+            Location::Obstacle
+        );
+        assert_eq!(
+            s.locate(grid.to_space(Vec2::new(3.0, 3.0))),
+            Location::Outside
+        );
         // Turned by 45°, the squares' corners point inwards: the cell shrinks but survives,
         // and it overlaps the upright one.
         let t = Slice::build(&mut e, &q, &fingers, 0.1, &grid);
@@ -421,6 +429,9 @@ mod tests {
         let outer: Ring = r(&[(0, 0), (10, 0), (10, 10), (0, 10)]);
         let hole: Ring = r(&[(2, 2), (2, 8), (7, 8), (7, 2)]);
         let p = interior_point(&[outer.clone(), hole.clone()]).unwrap();
-        assert!(ring_contains(&outer, p) && !ring_contains(&hole, p), "{p:?}");
+        assert!(
+            ring_contains(&outer, p) && !ring_contains(&hole, p),
+            "{p:?}"
+        );
     }
 }

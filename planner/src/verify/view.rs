@@ -50,7 +50,9 @@ impl Verifier<'_> {
         let theta = start.theta + TAU * (k % m) as f64 / m as f64;
         let setup = Setup::new(self, fingers, start, 0.0)?;
         let tol = self.params.arc_tolerance * self.rho();
-        let q = self.offsets.get(self.object, self.radius, Side::Lower, tol, 0.0);
+        let q = self
+            .offsets
+            .get(self.object, self.radius, Side::Lower, tol, 0.0);
         let (s, c) = theta.sin_cos();
         let obstacles = setup
             .rel

@@ -30,7 +30,10 @@ fn assets() -> Vec<(String, Shape)> {
             .collect();
         files.sort();
         for f in files {
-            let rel = format!("{dir}/{}", f.file_name().and_then(|n| n.to_str()).expect("name"));
+            let rel = format!(
+                "{dir}/{}",
+                f.file_name().and_then(|n| n.to_str()).expect("name")
+            );
             shapes.push((rel, load_shape(&f).expect("asset loads")));
         }
     }
@@ -41,14 +44,36 @@ fn parameter_sets() -> Vec<(&'static str, PlanParams)> {
     let d = PlanParams::default;
     vec![
         ("default", d()),
-        ("exhaustive", PlanParams { solver: SolverKind::Exhaustive, ..d() }),
-        ("ga", PlanParams { solver: SolverKind::Ga, ..d() }),
-        ("ga_seed7_pivots96", PlanParams { solver: SolverKind::Ga, seed: 7, pivots: 96, ..d() }),
+        (
+            "exhaustive",
+            PlanParams {
+                solver: SolverKind::Exhaustive,
+                ..d()
+            },
+        ),
+        (
+            "ga",
+            PlanParams {
+                solver: SolverKind::Ga,
+                ..d()
+            },
+        ),
+        (
+            "ga_seed7_pivots96",
+            PlanParams {
+                solver: SolverKind::Ga,
+                seed: 7,
+                pivots: 96,
+                ..d()
+            },
+        ),
         ("radius", d()),
         (
             "paper_tau_pairwise",
             PlanParams {
-                tau: TauRule::Paper { px_per_unit: Some(300.0) },
+                tau: TauRule::Paper {
+                    px_per_unit: Some(300.0),
+                },
                 scatter: ScatterKind::PairwiseSum,
                 max_fingers: 5,
                 ..d()
@@ -58,11 +83,22 @@ fn parameter_sets() -> Vec<(&'static str, PlanParams)> {
             "strict_tau_n3",
             PlanParams {
                 max_fingers: 3,
-                tau: TauRule::Relative { alpha: 0.5, min_fraction: 0.1 },
+                tau: TauRule::Relative {
+                    alpha: 0.5,
+                    min_fraction: 0.1,
+                },
                 ..d()
             },
         ),
-        ("pivots_200_n6", PlanParams { pivots: 200, min_fingers: 4, max_fingers: 6, ..d() }),
+        (
+            "pivots_200_n6",
+            PlanParams {
+                pivots: 200,
+                min_fingers: 4,
+                max_fingers: 6,
+                ..d()
+            },
+        ),
     ]
 }
 
@@ -78,12 +114,17 @@ fn two_percent(shape: &Shape) -> f64 {
 }
 
 fn num(v: &Value, what: &str) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("{what}: not a number: {v}"))
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{what}: not a number: {v}"))
 }
 
 fn same(a: f64, expected: &Value, what: &str) {
     let e = num(expected, what);
-    assert_eq!(a.to_bits(), e.to_bits(), "{what}: {a:e} differs from the baseline {e:e}");
+    assert_eq!(
+        a.to_bits(),
+        e.to_bits(),
+        "{what}: {a:e} differs from the baseline {e:e}"
+    );
 }
 
 fn same_xy(a: caging_planner::Vec2, expected: &Value, what: &str) {
@@ -93,21 +134,39 @@ fn same_xy(a: caging_planner::Vec2, expected: &Value, what: &str) {
 
 fn same_opt(a: Option<f64>, expected: &Value, what: &str) {
     match a {
-        None => assert!(expected.is_null(), "{what}: missing, baseline has {expected}"),
+        None => assert!(
+            expected.is_null(),
+            "{what}: missing, baseline has {expected}"
+        ),
         Some(a) => same(a, expected, what),
     }
 }
 
 fn indices(v: &Value) -> Option<Vec<usize>> {
-    v.as_array()
-        .map(|a| a.iter().map(|i| i.as_u64().expect("index") as usize).collect())
+    v.as_array().map(|a| {
+        a.iter()
+            .map(|i| i.as_u64().expect("index") as usize)
+            .collect()
+    })
 }
 
 fn compare(r: &PlanReport, g: &Value, what: &str) {
-    same(r.convexified.solidity, &g["solidity"], &format!("{what} solidity"));
-    assert_eq!(Some(r.convexified.convex), g["convex"].as_bool(), "{what} convex");
+    same(
+        r.convexified.solidity,
+        &g["solidity"],
+        &format!("{what} solidity"),
+    );
+    assert_eq!(
+        Some(r.convexified.convex),
+        g["convex"].as_bool(),
+        "{what} convex"
+    );
     let hull = &r.convexified.hull;
-    same(hull.radius, &g["hull_exact"]["radius"], &format!("{what} hull radius"));
+    same(
+        hull.radius,
+        &g["hull_exact"]["radius"],
+        &format!("{what} hull radius"),
+    );
     let core = g["hull_exact"]["core"].as_array().expect("core");
     assert_eq!(hull.core.len(), core.len(), "{what} hull vertices");
     for (k, (p, e)) in hull.core.iter().zip(core).enumerate() {
@@ -127,8 +186,16 @@ fn compare(r: &PlanReport, g: &Value, what: &str) {
         same_opt(a.global_max, &e["global_max"], &format!("{w} gmax"));
         assert_eq!(a.best_set, indices(&e["best_set"]), "{w} best set");
         same_opt(a.threshold.map(|t| t.tau), &e["tau"], &format!("{w} tau"));
-        same_opt(a.threshold.map(|t| t.tau_abs), &e["tau_abs"], &format!("{w} tau_abs"));
-        same_opt(a.threshold.and_then(|t| t.tau_px2), &e["tau_px2"], &format!("{w} tau_px2"));
+        same_opt(
+            a.threshold.map(|t| t.tau_abs),
+            &e["tau_abs"],
+            &format!("{w} tau_abs"),
+        );
+        same_opt(
+            a.threshold.and_then(|t| t.tau_px2),
+            &e["tau_px2"],
+            &format!("{w} tau_px2"),
+        );
         assert_eq!(Some(a.accepted), e["accepted"].as_bool(), "{w} accepted");
     }
     match &r.outcome {
@@ -161,10 +228,25 @@ fn compare(r: &PlanReport, g: &Value, what: &str) {
         }
         PlanOutcome::NoCage { best, reason } => {
             let e = &g["no_cage"];
-            assert!(g["result"].is_null(), "{what}: no cage now, caged in the baseline");
-            assert_eq!(Some(reason.to_string().as_str()), e["reason"].as_str(), "{what} reason");
-            assert_eq!(best.as_ref().map(|b| b.0.clone()), indices(&e["best_set"]), "{what}");
-            same_opt(best.as_ref().map(|b| b.1), &e["best_margin"], &format!("{what} best"));
+            assert!(
+                g["result"].is_null(),
+                "{what}: no cage now, caged in the baseline"
+            );
+            assert_eq!(
+                Some(reason.to_string().as_str()),
+                e["reason"].as_str(),
+                "{what} reason"
+            );
+            assert_eq!(
+                best.as_ref().map(|b| b.0.clone()),
+                indices(&e["best_set"]),
+                "{what}"
+            );
+            same_opt(
+                best.as_ref().map(|b| b.1),
+                &e["best_margin"],
+                &format!("{what} best"),
+            );
         }
     }
 }
@@ -178,7 +260,11 @@ fn plans_are_bit_identical_to_the_stored_baseline_on_every_asset() {
     for (set, params) in parameter_sets() {
         let per = &golden[set];
         assert!(per.is_object(), "baseline has no parameter set {set}");
-        assert_eq!(per.as_object().map(|o| o.len()), Some(shapes.len()), "{set}: asset count");
+        assert_eq!(
+            per.as_object().map(|o| o.len()),
+            Some(shapes.len()),
+            "{set}: asset count"
+        );
         for (name, shape) in &shapes {
             let mut params = params.clone();
             if set == "radius" {
@@ -186,7 +272,11 @@ fn plans_are_bit_identical_to_the_stored_baseline_on_every_asset() {
             }
             let g = &per[name.as_str()];
             assert!(g.is_object(), "baseline has no {set}/{name}");
-            same(params.finger_radius, &g["finger_radius"], &format!("{set}/{name} radius"));
+            same(
+                params.finger_radius,
+                &g["finger_radius"],
+                &format!("{set}/{name} radius"),
+            );
             let r = plan(shape, &params).unwrap_or_else(|e| panic!("{set}/{name}: {e}"));
             compare(&r, g, &format!("{set}/{name}"));
             checked += 1;

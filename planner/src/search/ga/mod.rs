@@ -26,7 +26,7 @@
 mod fitness;
 mod local;
 mod operators;
-mod params;
+pub mod params;
 mod run;
 mod solver;
 

@@ -110,7 +110,10 @@ impl GaParams {
         if self.population < MIN_POPULATION {
             problems.push(GaProblem::Population(self.population));
         }
-        for (name, v) in [("generations", self.generations), ("tournament", self.tournament)] {
+        for (name, v) in [
+            ("generations", self.generations),
+            ("tournament", self.tournament),
+        ] {
             if v == 0 {
                 problems.push(GaProblem::Zero(name));
             }

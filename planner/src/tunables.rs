@@ -1,0 +1,434 @@
+//! The parameters as a list a user interface can render without knowing them: every tunable of
+//! [`PlanParams`] with its group, name, documentation and the range validation allows.
+//!
+//! The viewer's parameter panel is generated from [`PlanParams::tunables`]: it draws a widget per
+//! [`Tunable`] and never types a default or a limit again, so a new parameter appears in the panel
+//! by adding one line here, and the panel's ranges are the validation limits of [`crate::params`].
+
+use crate::margin::ScatterKind;
+use crate::params::{PlanParams, MAX_FINGERS, MIN_FINGERS, MIN_PIVOTS};
+use crate::search::ga::params::MIN_POPULATION;
+use crate::search::SolverKind;
+use crate::tau::TauRule;
+
+/// A value to edit, borrowed mutably, with the range validation accepts.
+pub enum TunableValue<'a> {
+    /// A count in `min..=max`.
+    Count {
+        /// The value.
+        value: &'a mut usize,
+        /// Smallest valid value.
+        min: usize,
+        /// Largest valid value.
+        max: usize,
+    },
+    /// A real number in `min..=max` (`max` may be infinite: no upper limit).
+    Real {
+        /// The value.
+        value: &'a mut f64,
+        /// Smallest valid value.
+        min: f64,
+        /// Largest valid value.
+        max: f64,
+    },
+    /// A seed (any `u64`).
+    Seed(&'a mut u64),
+    /// One of named options.
+    Choice(&'a mut dyn Choice),
+}
+
+/// An enumeration a user picks from.
+pub trait Choice {
+    /// The options, in display order.
+    fn options(&self) -> &'static [&'static str];
+    /// Index of the current option.
+    fn selected(&self) -> usize;
+    /// Switches to option `index` (keeping its own parameters at their defaults).
+    fn select(&mut self, index: usize);
+}
+
+/// One tunable parameter.
+pub struct Tunable<'a> {
+    /// Group it belongs to (`plan`, `τ`, `GA`, `boundary`, `convexify`).
+    pub group: &'static str,
+    /// Short name (the field's name).
+    pub name: &'static str,
+    /// One-line explanation with units.
+    pub doc: &'static str,
+    /// The value and its range.
+    pub value: TunableValue<'a>,
+}
+
+fn count<'a>(
+    group: &'static str,
+    name: &'static str,
+    doc: &'static str,
+    value: &'a mut usize,
+    (min, max): (usize, usize),
+) -> Tunable<'a> {
+    Tunable {
+        group,
+        name,
+        doc,
+        value: TunableValue::Count { value, min, max },
+    }
+}
+
+fn real<'a>(
+    group: &'static str,
+    name: &'static str,
+    doc: &'static str,
+    value: &'a mut f64,
+    (min, max): (f64, f64),
+) -> Tunable<'a> {
+    Tunable {
+        group,
+        name,
+        doc,
+        value: TunableValue::Real { value, min, max },
+    }
+}
+
+impl Choice for SolverKind {
+    fn options(&self) -> &'static [&'static str] {
+        &["auto", "exact", "exhaustive", "ga"]
+    }
+    fn selected(&self) -> usize {
+        self.options()
+            .iter()
+            .position(|o| *o == self.name())
+            .unwrap_or(0)
+    }
+    fn select(&mut self, index: usize) {
+        if let Some(k) = self.options().get(index).and_then(|n| SolverKind::parse(n)) {
+            *self = k;
+        }
+    }
+}
+
+impl Choice for ScatterKind {
+    fn options(&self) -> &'static [&'static str] {
+        &["perimeter", "pairwise sum"]
+    }
+    fn selected(&self) -> usize {
+        usize::from(*self == ScatterKind::PairwiseSum)
+    }
+    fn select(&mut self, index: usize) {
+        *self = if index == 1 {
+            ScatterKind::PairwiseSum
+        } else {
+            ScatterKind::Perimeter
+        };
+    }
+}
+
+impl Choice for TauRule {
+    fn options(&self) -> &'static [&'static str] {
+        &["relative (scale-free)", "paper (px²)"]
+    }
+    fn selected(&self) -> usize {
+        usize::from(matches!(self, TauRule::Paper { .. }))
+    }
+    fn select(&mut self, index: usize) {
+        if index != self.selected() {
+            *self = if index == 1 {
+                TauRule::Paper { px_per_unit: None }
+            } else {
+                TauRule::default()
+            };
+        }
+    }
+}
+
+impl PlanParams {
+    /// Every tunable, in display order, with its range. The pivot count's upper limit is the
+    /// memory cap ([`PlanParams::max_pivots`]). The τ rule's numbers are listed for the rule in
+    /// force; the rule itself is a [`Choice`] (`params.tau`), edited before this list is taken.
+    pub fn tunables(&mut self) -> Vec<Tunable<'_>> {
+        let max_pivots = self.max_pivots();
+        let fingers = (MIN_FINGERS, MAX_FINGERS);
+        let unit = (0.0, 1.0);
+        let positive = (0.0, f64::INFINITY);
+        let mut t = vec![
+            count(
+                "plan",
+                "pivots",
+                "pivot count N along the hull",
+                &mut self.pivots,
+                (MIN_PIVOTS, max_pivots),
+            ),
+            count(
+                "plan",
+                "min_fingers",
+                "first finger count tried",
+                &mut self.min_fingers,
+                fingers,
+            ),
+            count(
+                "plan",
+                "max_fingers",
+                "last finger count tried",
+                &mut self.max_fingers,
+                fingers,
+            ),
+            Tunable {
+                group: "plan",
+                name: "solver",
+                doc: "search over finger sets (auto: exact up to 1200 pivots, GA beyond)",
+                value: TunableValue::Choice(&mut self.solver),
+            },
+            Tunable {
+                group: "plan",
+                name: "scatter",
+                doc: "scatter minimised among the candidates",
+                value: TunableValue::Choice(&mut self.scatter),
+            },
+            real(
+                "plan",
+                "finger_radius",
+                "finger radius r, shape units (plan on A ⊕ B(r))",
+                &mut self.finger_radius,
+                positive,
+            ),
+            Tunable {
+                group: "plan",
+                name: "seed",
+                doc: "seed of every random choice (the GA)",
+                value: TunableValue::Seed(&mut self.seed),
+            },
+        ];
+        tau_tunables(&mut self.tau, &mut t);
+        let g = &mut self.ga;
+        t.extend([
+            count(
+                "GA",
+                "population",
+                "genomes per generation",
+                &mut g.population,
+                (MIN_POPULATION, usize::MAX),
+            ),
+            count(
+                "GA",
+                "generations",
+                "most generations per phase",
+                &mut g.generations,
+                (1, usize::MAX),
+            ),
+            count(
+                "GA",
+                "stagnation",
+                "generations without improvement before a phase stops",
+                &mut g.stagnation,
+                (0, usize::MAX),
+            ),
+            real(
+                "GA",
+                "crossover_rate",
+                "probability a child is a crossover",
+                &mut g.crossover_rate,
+                unit,
+            ),
+            real(
+                "GA",
+                "mutation_rate",
+                "probability each gene mutates",
+                &mut g.mutation_rate,
+                unit,
+            ),
+            real(
+                "GA",
+                "jump_rate",
+                "probability a mutation jumps anywhere",
+                &mut g.jump_rate,
+                unit,
+            ),
+            real(
+                "GA",
+                "set_shift_share",
+                "whole-set turn, as a share of the mutation rate",
+                &mut g.set_shift_share,
+                unit,
+            ),
+            real(
+                "GA",
+                "mutation_reach",
+                "local mutation reach, fraction of the spacing N/n",
+                &mut g.mutation_reach,
+                positive,
+            ),
+            count(
+                "GA",
+                "tournament",
+                "tournament size",
+                &mut g.tournament,
+                (1, usize::MAX),
+            ),
+            count(
+                "GA",
+                "elitism",
+                "elites kept and improved by local search",
+                &mut g.elitism,
+                (0, usize::MAX),
+            ),
+            real(
+                "GA",
+                "seeded_share",
+                "share of the first population seeded evenly",
+                &mut g.seeded_share,
+                unit,
+            ),
+            real(
+                "GA",
+                "seed_jitter",
+                "jitter of seeded sets, fraction of the spacing N/n",
+                &mut g.seed_jitter,
+                positive,
+            ),
+            count(
+                "GA",
+                "local_search",
+                "local-search passes per generation (0: plain GA)",
+                &mut g.local_search,
+                (0, usize::MAX),
+            ),
+            count(
+                "GA",
+                "local_shift",
+                "largest coordinated shift of the local search, pivots",
+                &mut g.local_shift,
+                (0, usize::MAX),
+            ),
+        ]);
+        let b = &mut self.boundary;
+        t.extend([
+            count(
+                "boundary",
+                "k1",
+                "smaller K-curvature offset, cloud points",
+                &mut b.k1,
+                (1, usize::MAX),
+            ),
+            count(
+                "boundary",
+                "k2",
+                "larger K-curvature offset, cloud points (> k1)",
+                &mut b.k2,
+                (2, usize::MAX),
+            ),
+            count(
+                "boundary",
+                "circle_vertices",
+                "vertices drawing an exact circle",
+                &mut b.circle_vertices,
+                (3, usize::MAX),
+            ),
+        ]);
+        let c = &mut self.convexify;
+        t.extend([
+            real(
+                "convexify",
+                "traced_epsilon_px",
+                "Douglas–Peucker tolerance of traced outlines, px",
+                &mut c.traced_epsilon_px,
+                positive,
+            ),
+            real(
+                "convexify",
+                "polygon_epsilon_rel",
+                "Douglas–Peucker tolerance of polygons, × diagonal",
+                &mut c.polygon_epsilon_rel,
+                positive,
+            ),
+            real(
+                "convexify",
+                "min_solidity",
+                "smallest area / hull area of a convex target",
+                &mut c.min_solidity,
+                unit,
+            ),
+        ]);
+        t
+    }
+}
+
+fn tau_tunables<'a>(tau: &'a mut TauRule, t: &mut Vec<Tunable<'a>>) {
+    // The rule's own numbers are listed after the choice; switching the rule changes them, so
+    // the choice is a separate pass in the UI (`Tunable` borrows are exclusive).
+    match tau {
+        TauRule::Relative {
+            alpha,
+            min_fraction,
+        } => {
+            t.push(real(
+                "τ",
+                "alpha",
+                "a candidate's margin must exceed alpha · gmax",
+                alpha,
+                (0.0, 1.0),
+            ));
+            t.push(real(
+                "τ",
+                "min_fraction",
+                "smallest margin, × hull perimeter",
+                min_fraction,
+                (0.0, f64::INFINITY),
+            ));
+        }
+        TauRule::Paper { px_per_unit } => {
+            if let Some(p) = px_per_unit {
+                t.push(real(
+                    "τ",
+                    "px_per_unit",
+                    "sensor resolution, px per shape unit",
+                    p,
+                    (f64::MIN_POSITIVE, f64::INFINITY),
+                ));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every tunable's current (default) value lies in its range, and the ranges are the
+    /// validation limits: the value one past a count's limit fails validation.
+    #[test]
+    fn defaults_lie_in_their_ranges_and_ranges_are_the_validation_limits() {
+        let mut p = PlanParams::default();
+        let names: Vec<&str> = p.tunables().iter().map(|t| t.name).collect();
+        assert!(names.contains(&"pivots") && names.contains(&"local_shift"));
+        for t in p.tunables() {
+            match t.value {
+                TunableValue::Count { value, min, max } => {
+                    assert!((min..=max).contains(value), "{}", t.name)
+                }
+                TunableValue::Real { value, min, max } => {
+                    assert!(*value >= min && *value <= max, "{}", t.name)
+                }
+                _ => {}
+            }
+        }
+        let mut over = PlanParams::default();
+        over.pivots = over.max_pivots() + 1;
+        assert!(!over.problems().is_empty());
+        let mut under = PlanParams::default();
+        under.ga.population = MIN_POPULATION - 1;
+        assert!(!under.problems().is_empty());
+    }
+
+    #[test]
+    fn choices_round_trip() {
+        let mut s = SolverKind::Auto;
+        for i in 0..s.options().len() {
+            s.select(i);
+            assert_eq!(s.selected(), i);
+        }
+        let mut t = TauRule::default();
+        t.select(1);
+        assert!(matches!(t, TauRule::Paper { px_per_unit: None }));
+        t.select(0);
+        assert_eq!(t, TauRule::default());
+    }
+}
