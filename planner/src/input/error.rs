@@ -116,6 +116,93 @@ pub enum InputError {
         /// What was found.
         message: String,
     },
+    /// A PCD header is malformed or inconsistent (missing entry, fields of different counts,
+    /// `WIDTH × HEIGHT ≠ POINTS`, an unknown `DATA` kind, …).
+    #[error("{path}: bad PCD header: {message}")]
+    PcdHeader {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The data ends before the header's promised size.
+    #[error("{path}: truncated {what}: expected {expected} bytes, found {found}")]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// Which part is short (`binary data`, `compressed data`, `ascii data` (in lines), …).
+        what: String,
+        /// Bytes (or lines) the header promises.
+        expected: u64,
+        /// Bytes (or lines) present.
+        found: u64,
+    },
+    /// The data section cannot be decoded (corrupt compression, a non-numeric value, …).
+    #[error("{path}: corrupt data: {message}")]
+    CorruptData {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// A depth image is not a single-channel 16-bit image.
+    #[error("{path}: wrong pixel format {found}: a depth image must be 16-bit greyscale (millimetres)")]
+    BitDepth {
+        /// The file.
+        path: PathBuf,
+        /// The colour type found (e.g. `L8`, `Rgb8`).
+        found: String,
+    },
+    /// A colour image does not have the depth image's size.
+    #[error("{path}: the colour image is {found_width}×{found_height}, the depth image {width}×{height}")]
+    SizeMismatch {
+        /// The colour file.
+        path: PathBuf,
+        /// Depth width.
+        width: u32,
+        /// Depth height.
+        height: u32,
+        /// Colour width.
+        found_width: u32,
+        /// Colour height.
+        found_height: u32,
+    },
+    /// The frame has no pixel with a depth reading.
+    #[error("{path}: no valid depth pixel in the {width}×{height} frame")]
+    NoValidPixel {
+        /// The file.
+        path: PathBuf,
+        /// Frame width.
+        width: usize,
+        /// Frame height.
+        height: usize,
+    },
+    /// No support plane was found in a depth frame.
+    #[error("{path}: no support plane: {message}")]
+    NoPlane {
+        /// The file.
+        path: PathBuf,
+        /// What was found.
+        message: String,
+    },
+    /// A depth frame has no object above its plane that can be a target.
+    #[error("{path}: no object: {message}")]
+    NoObject {
+        /// The file.
+        path: PathBuf,
+        /// What was found.
+        message: String,
+    },
+    /// The requested object id is not among the frame's objects.
+    #[error("{path}: no object {id} (the frame has {count} objects, ids 0..{count})")]
+    NoSuchObject {
+        /// The file.
+        path: PathBuf,
+        /// The id asked for.
+        id: usize,
+        /// Number of objects found.
+        count: usize,
+    },
     /// The file's extension is not one the planner reads.
     #[error("{path}: unsupported file type (expected .json or .png)")]
     Unsupported {
@@ -143,6 +230,15 @@ impl InputError {
             | InputError::Image { path, .. }
             | InputError::ImageTooLarge { path, .. }
             | InputError::EmptyMask { path, .. }
+            | InputError::PcdHeader { path, .. }
+            | InputError::Truncated { path, .. }
+            | InputError::CorruptData { path, .. }
+            | InputError::BitDepth { path, .. }
+            | InputError::SizeMismatch { path, .. }
+            | InputError::NoValidPixel { path, .. }
+            | InputError::NoPlane { path, .. }
+            | InputError::NoObject { path, .. }
+            | InputError::NoSuchObject { path, .. }
             | InputError::Unsupported { path } => path,
         }
     }

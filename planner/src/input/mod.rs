@@ -1,15 +1,20 @@
-//! Inputs (DESIGN §8): outline JSON, the 2D Shape Structure Dataset's JSON, and binary mask PNGs.
+//! Inputs (DESIGN §8): outline JSON, the 2D Shape Structure Dataset's JSON, binary mask PNGs,
+//! and depth frames (organised PCL `.pcd`, 16-bit depth PNG) for [`crate::depth`].
 //!
 //! Every reader validates once, here, and hands the rest of the planner a [`Shape`] whose outline
 //! is a simple polygon in counter-clockwise order (or an exact circle). Invalid input becomes an
 //! [`InputError`] naming the file and listing every problem; nothing downstream sees it.
 
+pub mod depth_png;
 mod error;
+pub mod frame;
 mod json;
 pub mod mask;
+pub mod pcd;
 mod validate;
 
 pub use error::{InputError, Problem};
+pub use frame::{DepthFrame, Intrinsics};
 pub use crate::units::Units;
 pub use validate::validate_ring;
 
