@@ -27,6 +27,10 @@ pub const SCATTER_REL_TOL: f64 = 1e-11;
 /// below `π − ANGLE_TOL`, so that exactly opposite normals never make closure through rounding.
 pub const ANGLE_TOL: f64 = 1e-9;
 
+/// Relative tolerance of a plane through three points (depth frames): the points are collinear
+/// when `|(b − a) × (c − a)| ≤ PLANE_DEGENERATE_SIN · |b − a| · |c − a|` (the sine of their angle).
+pub const PLANE_DEGENERATE_SIN: f64 = 1e-6;
+
 /// Twice the signed area of the triangle `(a, b, c)`: positive when `a → b → c` turns left (CCW).
 #[inline]
 pub fn orient2d(a: Vec2, b: Vec2, c: Vec2) -> f64 {

@@ -9,7 +9,8 @@
 //!
 //! Pipeline (DESIGN §1), one module per step:
 //! [`input`] → [`boundary`] → [`convexify`] → [`pivots`] → [`cspace`] (with [`hull`]) →
-//! [`search`] → [`etplanning`] → [`plan`], reported to a [`record::Recorder`].
+//! [`search`] → [`etplanning`] → [`plan`], reported to a [`record::Recorder`]; depth frames
+//! become a target outline in [`depth`].
 //!
 //! ```
 //! use caging_planner::{input::builtin, plan::{plan, PlanParams}};
@@ -23,6 +24,7 @@
 pub mod boundary;
 pub mod convexify;
 pub mod cspace;
+pub mod depth;
 pub mod etplanning;
 pub mod hull;
 pub mod input;

@@ -125,6 +125,43 @@ impl LineFit {
     }
 }
 
+/// Reads a depth frame by extension: `.pcd` (organised PCL cloud; its intrinsics are fitted
+/// from the points) or `.png` (16-bit depth in mm, with intrinsics `k`), with an optional colour
+/// PNG of the same size (which replaces a PCD's own colour).
+pub fn read_depth_frame(
+    path: &Path,
+    k: Intrinsics,
+    rgb: Option<&Path>,
+) -> Result<DepthFrame, super::InputError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let frame = match ext.as_deref() {
+        Some("pcd") => super::pcd::read_pcd(path)?,
+        Some("png") => super::depth_png::read_depth_png(path, k, None)?,
+        _ => {
+            return Err(super::InputError::Unsupported {
+                path: path.to_path_buf(),
+            })
+        }
+    };
+    if frame.valid_count() == 0 {
+        return Err(super::InputError::NoValidPixel {
+            path: path.to_path_buf(),
+            width: frame.width(),
+            height: frame.height(),
+        });
+    }
+    match rgb {
+        None => Ok(frame),
+        Some(p) => {
+            let bytes = std::fs::read(p).map_err(|source| super::InputError::Io {
+                path: p.to_path_buf(),
+                source,
+            })?;
+            super::depth_png::attach_rgb(frame, p, &bytes)
+        }
+    }
+}
+
 /// An organised depth frame: `width × height` optional camera-frame points (metres).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DepthFrame {

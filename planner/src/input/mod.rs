@@ -14,7 +14,7 @@ pub mod pcd;
 mod validate;
 
 pub use error::{InputError, Problem};
-pub use frame::{DepthFrame, Intrinsics};
+pub use frame::{read_depth_frame, DepthFrame, Intrinsics};
 pub use crate::units::Units;
 pub use validate::validate_ring;
 

@@ -1,0 +1,90 @@
+//! Surface normals of an organised frame (DESIGN §8, step 2's normal continuity).
+//!
+//! The normal at pixel `(c, r)` is `t_v × t_h`, from the horizontal tangent
+//! `p(c + s, r) − p(c − s, r)` and the vertical one `p(c, r + s) − p(c, r − s)` (`s` the half
+//! window), oriented towards the camera. A side whose neighbour is unread or beyond the depth
+//! jump is replaced by the centre (a one-sided difference); with neither side, no normal.
+
+use crate::input::frame::{DepthFrame, Vec3};
+
+/// Unit normals of some pixels (`None`: not computed or undefined).
+pub struct NormalField {
+    normals: Vec<Option<Vec3>>,
+}
+
+impl NormalField {
+    /// The normal of pixel `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<Vec3> {
+        self.normals.get(i).copied().flatten()
+    }
+}
+
+/// Normals of the pixels where `wanted` is set; `jump(z)` is the largest depth step between
+/// neighbouring pixels of one surface at depth `z`, and `half` the half window `s`.
+pub fn normals(
+    frame: &DepthFrame,
+    wanted: &[bool],
+    jump: &impl Fn(f64) -> f64,
+    half: usize,
+) -> NormalField {
+    let w = frame.width();
+    let normals = wanted
+        .iter()
+        .enumerate()
+        .map(|(i, &want)| {
+            if !want {
+                return None;
+            }
+            let (c, r) = (i % w, i / w);
+            let p = frame.point(c, r)?;
+            let near = |q: Option<Vec3>| q.filter(|q| (q.z - p.z).abs() <= half as f64 * jump(p.z));
+            let th = tangent(&p, near(frame.point(c + half, r)), near(back(c, half).and_then(|c| frame.point(c, r))))?;
+            let tv = tangent(&p, near(frame.point(c, r + half)), near(back(r, half).and_then(|r| frame.point(c, r))))?;
+            let n = tv.cross(&th).try_normalize(0.0)?;
+            Some(if n.dot(&p) > 0.0 { -n } else { n })
+        })
+        .collect();
+    NormalField { normals }
+}
+
+fn back(x: usize, s: usize) -> Option<usize> {
+    x.checked_sub(s)
+}
+
+/// The tangent from the backward to the forward neighbour (the centre standing in for a
+/// missing one).
+fn tangent(p: &Vec3, fwd: Option<Vec3>, bwd: Option<Vec3>) -> Option<Vec3> {
+    match (fwd, bwd) {
+        (Some(f), Some(b)) => Some(f - b),
+        (Some(f), None) => Some(f - p),
+        (None, Some(b)) => Some(p - b),
+        (None, None) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::frame::Intrinsics;
+    use std::path::Path;
+
+    /// A plane `z = 1 + 0.5·x` (tilted about the y axis) has normal `(0.5, 0, −1)/|·|` facing
+    /// the camera, at every pixel, interior or on the image edge.
+    #[test]
+    fn a_tilted_plane_has_its_normal_everywhere() {
+        let k = Intrinsics { fx: 50.0, fy: 50.0, cx: 10.0, cy: 10.0 };
+        let (w, h) = (21, 21);
+        // Ray (u, v, 1)·z meets z = 1 + 0.5 x = 1 + 0.5 u z  ⇒  z = 1 / (1 − 0.5 u).
+        let depth: Vec<Option<f64>> = (0..w * h)
+            .map(|i| Some(1.0 / (1.0 - 0.5 * ((i % w) as f64 - k.cx) / k.fx)))
+            .collect();
+        let f = DepthFrame::from_depth(Path::new("t"), w, h, &depth, k).unwrap();
+        let field = normals(&f, &vec![true; w * h], &|z| z, 2);
+        let want = Vec3::new(0.5, 0.0, -1.0).normalize();
+        for i in 0..w * h {
+            let n = field.get(i).unwrap();
+            assert!((n - want).norm() < 1e-9, "pixel {i}: {n}");
+        }
+    }
+}
