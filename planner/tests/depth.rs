@@ -26,7 +26,9 @@ const FRAMES: [&str; 4] = [
 ];
 
 fn asset(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/kinect").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../assets/kinect")
+        .join(name)
 }
 
 fn kinect(name: &str, pcd: bool) -> DepthFrame {
@@ -40,8 +42,18 @@ fn kinect(name: &str, pcd: bool) -> DepthFrame {
 }
 
 fn iou(a: &Mask, b: &Mask) -> f64 {
-    let inter = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| **x && **y).count();
-    let union = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| **x || **y).count();
+    let inter = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .filter(|(x, y)| **x && **y)
+        .count();
+    let union = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .filter(|(x, y)| **x || **y)
+        .count();
     inter as f64 / union.max(1) as f64
 }
 
@@ -69,27 +81,52 @@ fn kinect_frames_give_a_plane_a_target_and_a_plan() {
                 o.id, o.pixels, o.bbox, o.border, o.distance_m, o.height_m
             );
         }
-        assert!(fit.plane.offset > 0.3 && fit.plane.offset < 1.0, "{name}: {:?}", fit.plane);
+        assert!(
+            fit.plane.offset > 0.3 && fit.plane.offset < 1.0,
+            "{name}: {:?}",
+            fit.plane
+        );
         assert!(fit.inliers as f64 > 0.5 * fit.valid as f64);
         // The camera looks down on the floor: the normal points up in the image (−y) and back.
         assert!(n[1] < -0.5 && n[2] < -0.5, "{name}: {n:?}");
         let objects = t.scene.objects();
         assert!(objects.iter().filter(|o| !o.border).count() >= 2, "{name}");
-        assert!(objects.iter().any(|o| o.border), "{name}: the background is cut by the border");
+        assert!(
+            objects.iter().any(|o| o.border),
+            "{name}: the background is cut by the border"
+        );
         let target = &objects[t.target];
         assert!(!target.border);
-        assert!(objects.iter().filter(|o| !o.border).all(|o| o.distance_m >= target.distance_m));
+        assert!(objects
+            .iter()
+            .filter(|o| !o.border)
+            .all(|o| o.distance_m >= target.distance_m));
         let [c0, _, c1, _] = target.bbox;
-        let expected = if name.starts_with("milk") { (80, 200) } else { (110, 385) };
-        assert!(c0 >= expected.0 && c1 <= expected.1, "{name}: target bbox {:?}", target.bbox);
-        println!("  target {} footprint {:.1} cm²", t.target, t.shape.area() * 1e4);
+        let expected = if name.starts_with("milk") {
+            (80, 200)
+        } else {
+            (110, 385)
+        };
+        assert!(
+            c0 >= expected.0 && c1 <= expected.1,
+            "{name}: target bbox {:?}",
+            target.bbox
+        );
+        println!(
+            "  target {} footprint {:.1} cm²",
+            t.target,
+            t.shape.area() * 1e4
+        );
         assert_eq!(t.shape.units().as_str(), "m");
         let report = plan(&t.shape, &PlanParams::default()).unwrap();
         assert!(report.plan().is_some(), "{name}: no cage on the footprint");
 
         let px = t.scene.pixel_shape(t.target).unwrap();
         assert_eq!(px.units().as_str(), "px");
-        let paper = PlanParams { tau: TauRule::Paper { px_per_unit: None }, ..PlanParams::default() };
+        let paper = PlanParams {
+            tau: TauRule::Paper { px_per_unit: None },
+            ..PlanParams::default()
+        };
         let report = plan(&px, &paper).unwrap();
         assert!(report.plan().is_some(), "{name}: no cage in pixel mode");
     }
@@ -114,13 +151,19 @@ fn pcd_and_png_of_a_frame_give_the_same_target_mask() {
 fn seeded_runs_are_bit_identical() {
     let frame = kinect(FRAMES[0], true);
     let p = DepthParams::default();
-    let (a, b) = (target_shape(&frame, &p).unwrap(), target_shape(&frame, &p).unwrap());
+    let (a, b) = (
+        target_shape(&frame, &p).unwrap(),
+        target_shape(&frame, &p).unwrap(),
+    );
     let bits = |n: [f64; 3], o: f64| [n[0].to_bits(), n[1].to_bits(), n[2].to_bits(), o.to_bits()];
     let (pa, pb) = (a.scene.plane.plane, b.scene.plane.plane);
     assert_eq!(bits(pa.normal, pa.offset), bits(pb.normal, pb.offset));
     assert_eq!(a.scene.segmentation, b.scene.segmentation);
     let (sa, sb) = (a.shape.outer_polygon(0), b.shape.outer_polygon(0));
-    assert!(sa.iter().zip(&sb).all(|(x, y)| x.x.to_bits() == y.x.to_bits() && x.y.to_bits() == y.y.to_bits()));
+    assert!(sa
+        .iter()
+        .zip(&sb)
+        .all(|(x, y)| x.x.to_bits() == y.x.to_bits() && x.y.to_bits() == y.y.to_bits()));
     assert_eq!(sa.len(), sb.len());
 
     let mut q = p.clone();
@@ -136,14 +179,28 @@ fn seeded_runs_are_bit_identical() {
 fn another_object_can_be_chosen_by_id() {
     let frame = kinect(FRAMES[0], true);
     let default = target_shape(&frame, &DepthParams::default()).unwrap();
-    let other = default.scene.objects().iter().find(|o| !o.border && o.id != default.target).unwrap();
-    let p = DepthParams { object: Some(other.id), ..DepthParams::default() };
+    let other = default
+        .scene
+        .objects()
+        .iter()
+        .find(|o| !o.border && o.id != default.target)
+        .unwrap();
+    let p = DepthParams {
+        object: Some(other.id),
+        ..DepthParams::default()
+    };
     let t = target_shape(&frame, &p).unwrap();
     assert_eq!(t.target, other.id);
     assert_eq!(t.mask.pixels.iter().filter(|&&m| m).count(), other.pixels);
-    let p = DepthParams { object: Some(99), ..DepthParams::default() };
+    let p = DepthParams {
+        object: Some(99),
+        ..DepthParams::default()
+    };
     let e = target_shape(&frame, &p).unwrap_err().to_string();
-    assert!(e.contains("milk_cartoon_all_small_clorox.pcd: no object 99"), "{e}");
+    assert!(
+        e.contains("milk_cartoon_all_small_clorox.pcd: no object 99"),
+        "{e}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -152,7 +209,12 @@ fn another_object_can_be_chosen_by_id() {
 #[derive(Clone, Copy)]
 enum Solid {
     /// Centre (x, y), half sizes (a, b), height, yaw.
-    Box { c: Vec2, half: Vec2, h: f64, yaw: f64 },
+    Box {
+        c: Vec2,
+        half: Vec2,
+        h: f64,
+        yaw: f64,
+    },
     /// Centre, radius, height.
     Cylinder { c: Vec2, r: f64, h: f64 },
 }
@@ -164,12 +226,20 @@ impl Solid {
             Solid::Box { c, half, h, yaw } => {
                 let (s, co) = yaw.sin_cos();
                 let local = |v: V3, p: bool| {
-                    let (x, y) = if p { (v.x - c.x, v.y - c.y) } else { (v.x, v.y) };
+                    let (x, y) = if p {
+                        (v.x - c.x, v.y - c.y)
+                    } else {
+                        (v.x, v.y)
+                    };
                     V3::new(co * x + s * y, -s * x + co * y, v.z)
                 };
                 let (lo, ld) = (local(*o, true), local(*d, false));
                 let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
-                for (oo, dd, a, b) in [(lo.x, ld.x, -half.x, half.x), (lo.y, ld.y, -half.y, half.y), (lo.z, ld.z, 0.0, h)] {
+                for (oo, dd, a, b) in [
+                    (lo.x, ld.x, -half.x, half.x),
+                    (lo.y, ld.y, -half.y, half.y),
+                    (lo.z, ld.z, 0.0, h),
+                ] {
                     let (ta, tb) = ((a - oo) / dd, (b - oo) / dd);
                     t0 = t0.max(ta.min(tb));
                     t1 = t1.min(ta.max(tb));
@@ -233,7 +303,13 @@ impl Camera {
         let z = (at - pos).normalize();
         let x = z.cross(&V3::z()).try_normalize(1e-9).unwrap_or(V3::x());
         let y = z.cross(&x);
-        Self { k, w, h, pos, rot: Matrix3::from_columns(&[x, y, z]) }
+        Self {
+            k,
+            w,
+            h,
+            pos,
+            rot: Matrix3::from_columns(&[x, y, z]),
+        }
     }
 
     /// World point → camera frame.
@@ -250,7 +326,9 @@ fn render(cam: &Camera, solids: &[Solid], seed: u64) -> (DepthFrame, Vec<Option<
     let mut depth = Vec::with_capacity(cam.w * cam.h);
     let mut who = Vec::with_capacity(cam.w * cam.h);
     for i in 0..cam.w * cam.h {
-        let ray = cam.k.back_project((i % cam.w) as f64, (i / cam.w) as f64, 1.0);
+        let ray = cam
+            .k
+            .back_project((i % cam.w) as f64, (i / cam.w) as f64, 1.0);
         let d = cam.rot * ray;
         let mut best = (d.z < 0.0).then(|| (-cam.pos.z / d.z, None));
         for (k, s) in solids.iter().enumerate() {
@@ -272,7 +350,8 @@ fn render(cam: &Camera, solids: &[Solid], seed: u64) -> (DepthFrame, Vec<Option<
         depth.push(z);
         who.push(obj);
     }
-    let f = DepthFrame::from_depth(Path::new("synthetic.png"), cam.w, cam.h, &depth, cam.k).unwrap();
+    let f =
+        DepthFrame::from_depth(Path::new("synthetic.png"), cam.w, cam.h, &depth, cam.k).unwrap();
     (f, who)
 }
 
@@ -310,8 +389,17 @@ fn area_centroid(p: &[Vec2]) -> Vec2 {
 
 fn scene() -> [Solid; 2] {
     [
-        Solid::Box { c: Vec2::new(-0.02, -0.12), half: Vec2::new(0.06, 0.04), h: 0.07, yaw: 0.35 },
-        Solid::Cylinder { c: Vec2::new(0.08, 0.12), r: 0.04, h: 0.11 },
+        Solid::Box {
+            c: Vec2::new(-0.02, -0.12),
+            half: Vec2::new(0.06, 0.04),
+            h: 0.07,
+            yaw: 0.35,
+        },
+        Solid::Cylinder {
+            c: Vec2::new(0.08, 0.12),
+            r: 0.04,
+            h: 0.11,
+        },
     ]
 }
 
@@ -345,23 +433,40 @@ fn check_synthetic(cam: &Camera, label: &str) -> usize {
         let fp = scene.footprint(&frame, id, &Default::default()).unwrap();
         let area = fp.shape.area();
         let rel = (area - solid.area()).abs() / solid.area();
-        println!("{label}: solid {k} → object {id}, area {area:.5} (truth {:.5}, {:.1} %)", solid.area(), rel * 100.0);
-        assert!(rel < 0.10, "{label}: solid {k}: area {area} vs {}", solid.area());
+        println!(
+            "{label}: solid {k} → object {id}, area {area:.5} (truth {:.5}, {:.1} %)",
+            solid.area(),
+            rel * 100.0
+        );
+        assert!(
+            rel < 0.10,
+            "{label}: solid {k}: area {area} vs {}",
+            solid.area()
+        );
         let (long, short) = min_rect(&fp.shape.outer_polygon(0));
         let (want_l, want_s) = match *solid {
             Solid::Box { half, .. } => (2.0 * half.x, 2.0 * half.y),
             Solid::Cylinder { r, .. } => (2.0 * r, 2.0 * r),
         };
-        assert!((long - want_l).abs() < 0.01 && (short - want_s).abs() < 0.01, "{label}: {long} × {short}");
+        assert!(
+            (long - want_l).abs() < 0.01 && (short - want_s).abs() < 0.01,
+            "{label}: {long} × {short}"
+        );
         let poly = fp.shape.outer_polygon(0);
         let centroid = area_centroid(&poly);
         let c3 = fp.frame.to_camera(centroid);
         let truth = cam.to_cam(V3::new(solid.centre().x, solid.centre().y, 0.0));
-        assert!((c3 - truth).norm() < 0.01, "{label}: centroid {c3} vs {truth}");
+        assert!(
+            (c3 - truth).norm() < 0.01,
+            "{label}: centroid {c3} vs {truth}"
+        );
         let px = fp.frame.to_pixel(centroid, &cam.k).unwrap();
         let want = cam.k.project(&truth).unwrap();
         assert!((px[0] - want[0]).hypot(px[1] - want[1]) < 10.0);
-        assert!(plan(&fp.shape, &PlanParams::default()).unwrap().plan().is_some());
+        assert!(plan(&fp.shape, &PlanParams::default())
+            .unwrap()
+            .plan()
+            .is_some());
     }
     target_truth
 }
@@ -370,8 +475,19 @@ fn check_synthetic(cam: &Camera, label: &str) -> usize {
 /// is nearer than the box (7 cm) and is the target.
 #[test]
 fn synthetic_overhead_frame() {
-    let k = Intrinsics { fx: 300.0, fy: 300.0, cx: 211.5, cy: 119.5 };
-    let cam = Camera::looking(k, 424, 240, V3::new(0.0, 0.0, 0.9), V3::new(0.0, 0.001, 0.0));
+    let k = Intrinsics {
+        fx: 300.0,
+        fy: 300.0,
+        cx: 211.5,
+        cy: 119.5,
+    };
+    let cam = Camera::looking(
+        k,
+        424,
+        240,
+        V3::new(0.0, 0.0, 0.9),
+        V3::new(0.0, 0.001, 0.0),
+    );
     assert_eq!(check_synthetic(&cam, "overhead"), 1);
 }
 
@@ -379,7 +495,13 @@ fn synthetic_overhead_frame() {
 /// box, in front, is the target.
 #[test]
 fn synthetic_oblique_frame() {
-    let cam = Camera::looking(Intrinsics::default(), 640, 480, V3::new(0.0, -0.55, 0.55), V3::zeros());
+    let cam = Camera::looking(
+        Intrinsics::default(),
+        640,
+        480,
+        V3::new(0.0, -0.55, 0.55),
+        V3::zeros(),
+    );
     assert_eq!(check_synthetic(&cam, "oblique"), 0);
 }
 
@@ -404,15 +526,27 @@ fn truncated_and_inconsistent_pcds_are_typed_errors() {
     let cut = temp("cut.pcd", &bytes[..bytes.len() / 2]);
     let e = read_err(&cut);
     assert!(matches!(e, InputError::Truncated { .. }), "{e}");
-    assert!(e.to_string().starts_with(&format!("{}: truncated compressed data", cut.display())), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}: truncated compressed data", cut.display())),
+        "{e}"
+    );
 
     let text = String::from_utf8_lossy(&bytes[..400]).to_string();
-    let head_len = text.find("DATA binary_compressed\n").unwrap() + "DATA binary_compressed\n".len();
+    let head_len =
+        text.find("DATA binary_compressed\n").unwrap() + "DATA binary_compressed\n".len();
     let header = std::str::from_utf8(&bytes[..head_len]).unwrap();
-    let bad = header.replace("POINTS 307200", "POINTS 307201").replace("COUNT 1 1 1 1", "COUNT 1 1 1");
+    let bad = header
+        .replace("POINTS 307200", "POINTS 307201")
+        .replace("COUNT 1 1 1 1", "COUNT 1 1 1");
     let path = temp("bad.pcd", &[bad.as_bytes(), &bytes[head_len..]].concat());
     let e = read_err(&path).to_string();
-    assert!(e.contains("bad PCD header") && e.contains("COUNT has 3 entries") && e.contains("POINTS 307201"), "{e}");
+    assert!(
+        e.contains("bad PCD header")
+            && e.contains("COUNT has 3 entries")
+            && e.contains("POINTS 307201"),
+        "{e}"
+    );
     let path = temp("header-only.pcd", &bytes[..head_len - 5]);
     assert!(read_err(&path).to_string().contains("no DATA line"));
 }
@@ -430,7 +564,17 @@ fn wrong_bit_depth_and_empty_frames_are_typed_errors() {
         .unwrap();
     let zero = temp("zero.png", png.get_ref());
     let e = read_err(&zero);
-    assert!(matches!(e, InputError::NoValidPixel { width: 64, height: 48, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            InputError::NoValidPixel {
+                width: 64,
+                height: 48,
+                ..
+            }
+        ),
+        "{e}"
+    );
     assert!(e.to_string().starts_with(&zero.display().to_string()));
     let missing = read_err(Path::new("/nonexistent/depth.png"));
     assert!(matches!(missing, InputError::Io { .. }));
@@ -442,13 +586,19 @@ fn wrong_bit_depth_and_empty_frames_are_typed_errors() {
 fn no_plane_and_no_object_are_typed_errors() {
     let mut rng = Rng::new(3);
     let k = Intrinsics::default();
-    let depth: Vec<Option<f64>> = (0..640 * 480).map(|_| Some(rng.uniform(0.5, 4.0))).collect();
+    let depth: Vec<Option<f64>> = (0..640 * 480)
+        .map(|_| Some(rng.uniform(0.5, 4.0)))
+        .collect();
     let f = DepthFrame::from_depth(Path::new("noise.png"), 640, 480, &depth, k).unwrap();
-    let e = analyse(&f, &SegmentParams::default()).unwrap_err().to_string();
+    let e = analyse(&f, &SegmentParams::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("noise.png: no support plane"), "{e}");
 
     let cam = Camera::looking(k, 640, 480, V3::new(0.0, -0.5, 0.6), V3::zeros());
     let (bare, _) = render(&cam, &[], 1);
-    let e = target_shape(&bare, &DepthParams::default()).unwrap_err().to_string();
+    let e = target_shape(&bare, &DepthParams::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("synthetic.png: no object"), "{e}");
 }

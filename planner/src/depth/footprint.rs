@@ -41,7 +41,11 @@ impl TableFrame {
     /// The table frame of `plane` (step 1).
     pub fn of_plane(plane: &Plane) -> Self {
         let n = plane.n();
-        let pick = if Vec3::x().dot(&n).abs() < AXIS_NEARLY_NORMAL { Vec3::x() } else { Vec3::y() };
+        let pick = if Vec3::x().dot(&n).abs() < AXIS_NEARLY_NORMAL {
+            Vec3::x()
+        } else {
+            Vec3::y()
+        };
         let x = (pick - n * pick.dot(&n)).normalize();
         let y = n.cross(&x);
         Self {
@@ -55,7 +59,10 @@ impl TableFrame {
     /// Table coordinates of the projection of camera-frame point `p` onto the plane.
     pub fn to_table(&self, p: &Vec3) -> Vec2 {
         let d = p - Vec3::from(self.origin);
-        Vec2::new(d.dot(&Vec3::from(self.x_axis)), d.dot(&Vec3::from(self.y_axis)))
+        Vec2::new(
+            d.dot(&Vec3::from(self.x_axis)),
+            d.dot(&Vec3::from(self.y_axis)),
+        )
     }
 
     /// The camera-frame point on the plane at table coordinates `q`.
@@ -124,11 +131,21 @@ pub fn footprint(
         return Err(no_object(format!("the target has {} points", uv.len())));
     }
     let r = params.resolution_m;
-    let closing = (0.5 * quantile(&mut spacing, 0.9) / r).ceil() as usize + params.extra_closing_cells;
-    let raster = rasterise(&uv, r, closing, params.max_cells)
-        .ok_or_else(|| no_object(format!("the footprint exceeds {} cells a side", params.max_cells)))?;
+    let closing =
+        (0.5 * quantile(&mut spacing, 0.9) / r).ceil() as usize + params.extra_closing_cells;
+    let raster = rasterise(&uv, r, closing, params.max_cells).ok_or_else(|| {
+        no_object(format!(
+            "the footprint exceeds {} cells a side",
+            params.max_cells
+        ))
+    })?;
     let shape = trace(frame, &raster, name, params)?;
-    Ok(Footprint { shape, frame: tf, raster, points: uv.len() })
+    Ok(Footprint {
+        shape,
+        frame: tf,
+        raster,
+        points: uv.len(),
+    })
 }
 
 fn rasterise(uv: &[Vec2], r: f64, closing: usize, max_cells: usize) -> Option<FootprintRaster> {
@@ -150,8 +167,20 @@ fn rasterise(uv: &[Vec2], r: f64, closing: usize, max_cells: usize) -> Option<Fo
         let row = h - 1 - (((q.y - origin.y) / r).floor() as usize).min(h - 1);
         pixels[row * w + c] = true;
     }
-    let mask = regularised(close(&Mask { width: w, height: h, pixels }, closing));
-    Some(FootprintRaster { mask, origin, resolution_m: r, closing_cells: closing })
+    let mask = regularised(close(
+        &Mask {
+            width: w,
+            height: h,
+            pixels,
+        },
+        closing,
+    ));
+    Some(FootprintRaster {
+        mask,
+        origin,
+        resolution_m: r,
+        closing_cells: closing,
+    })
 }
 
 /// Traces the raster and maps the contour to metres (simplified when that stays valid).
@@ -161,11 +190,16 @@ fn trace(
     name: &str,
     params: &FootprintParams,
 ) -> Result<Shape, InputError> {
-    let mp = MaskParams { min_component_pixels: 1, ..MaskParams::default() };
+    let mp = MaskParams {
+        min_component_pixels: 1,
+        ..MaskParams::default()
+    };
     let outer = shape_from_mask(frame.source(), name, &raster.mask, &mp)?.outer_polygon(0);
     let simplified = douglas_peucker_ring(&outer, params.simplify_cells);
     let to_m = |ring: &[Vec2]| -> Vec<Vec2> {
-        ring.iter().map(|p| raster.origin + p * raster.resolution_m).collect()
+        ring.iter()
+            .map(|p| raster.origin + p * raster.resolution_m)
+            .collect()
     };
     Shape::polygon(name, "m", to_m(&simplified))
         .or_else(|_| Shape::polygon(name, "m", to_m(&outer)))
@@ -186,7 +220,10 @@ mod tests {
     /// camera's x and −y axes (image right, image up), origin right below the camera.
     #[test]
     fn the_table_frame_of_an_overhead_camera_is_not_mirrored() {
-        let tf = TableFrame::of_plane(&Plane { normal: [0.0, 0.0, -1.0], offset: 1.0 });
+        let tf = TableFrame::of_plane(&Plane {
+            normal: [0.0, 0.0, -1.0],
+            offset: 1.0,
+        });
         assert_eq!(tf.origin, [0.0, 0.0, 1.0]);
         assert_eq!(tf.x_axis, [1.0, 0.0, 0.0]);
         assert_eq!(tf.y_axis, [0.0, -1.0, 0.0]);

@@ -136,7 +136,11 @@ impl DepthScene {
         let n = self.objects().len();
         match id {
             Some(id) if id < n => Ok(id),
-            Some(id) => Err(InputError::NoSuchObject { path: self.source.clone(), id, count: n }),
+            Some(id) => Err(InputError::NoSuchObject {
+                path: self.source.clone(),
+                id,
+                count: n,
+            }),
             None => self.default_target().ok_or_else(|| InputError::NoObject {
                 path: self.source.clone(),
                 message: if n == 0 {
@@ -162,18 +166,32 @@ impl DepthScene {
     ) -> Result<Footprint, DepthError> {
         params.validate()?;
         let name = self.object_name(id);
-        Ok(footprint::footprint(frame, &self.plane.plane, &self.mask(id), self.pixel_angle, &name, params)?)
+        Ok(footprint::footprint(
+            frame,
+            &self.plane.plane,
+            &self.mask(id),
+            self.pixel_angle,
+            &name,
+            params,
+        )?)
     }
 
     /// Object `id`'s mask traced in pixels (step 5): a traced shape in `px`, y up.
     pub fn pixel_shape(&self, id: usize) -> Result<Shape, InputError> {
         let m = raster::regularised(self.mask(id));
-        let mp = MaskParams { min_component_pixels: 1, ..MaskParams::default() };
+        let mp = MaskParams {
+            min_component_pixels: 1,
+            ..MaskParams::default()
+        };
         shape_from_mask(&self.source, &self.object_name(id), &m, &mp)
     }
 
     fn object_name(&self, id: usize) -> String {
-        let stem = self.source.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
+        let stem = self
+            .source
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("frame");
         format!("{stem}#{id}")
     }
 
@@ -240,5 +258,11 @@ pub fn target_shape(frame: &DepthFrame, params: &DepthParams) -> Result<DepthTar
         let s = f.shape.clone();
         (Some(f), s)
     };
-    Ok(DepthTarget { mask: scene.mask(target), scene, target, footprint, shape })
+    Ok(DepthTarget {
+        mask: scene.mask(target),
+        scene,
+        target,
+        footprint,
+        shape,
+    })
 }

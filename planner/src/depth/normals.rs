@@ -39,8 +39,16 @@ pub fn normals(
             let (c, r) = (i % w, i / w);
             let p = frame.point(c, r)?;
             let near = |q: Option<Vec3>| q.filter(|q| (q.z - p.z).abs() <= half as f64 * jump(p.z));
-            let th = tangent(&p, near(frame.point(c + half, r)), near(back(c, half).and_then(|c| frame.point(c, r))))?;
-            let tv = tangent(&p, near(frame.point(c, r + half)), near(back(r, half).and_then(|r| frame.point(c, r))))?;
+            let th = tangent(
+                &p,
+                near(frame.point(c + half, r)),
+                near(back(c, half).and_then(|c| frame.point(c, r))),
+            )?;
+            let tv = tangent(
+                &p,
+                near(frame.point(c, r + half)),
+                near(back(r, half).and_then(|r| frame.point(c, r))),
+            )?;
             let n = tv.cross(&th).try_normalize(0.0)?;
             Some(if n.dot(&p) > 0.0 { -n } else { n })
         })
@@ -73,7 +81,12 @@ mod tests {
     /// the camera, at every pixel, interior or on the image edge.
     #[test]
     fn a_tilted_plane_has_its_normal_everywhere() {
-        let k = Intrinsics { fx: 50.0, fy: 50.0, cx: 10.0, cy: 10.0 };
+        let k = Intrinsics {
+            fx: 50.0,
+            fy: 50.0,
+            cx: 10.0,
+            cy: 10.0,
+        };
         let (w, h) = (21, 21);
         // Ray (u, v, 1)·z meets z = 1 + 0.5 x = 1 + 0.5 u z  ⇒  z = 1 / (1 − 0.5 u).
         let depth: Vec<Option<f64>> = (0..w * h)

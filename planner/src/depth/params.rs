@@ -40,9 +40,10 @@ pub struct SegmentParams {
     /// ... and by more than this, metres. Default 0.01: a thing lower than 1 cm is part of the
     /// support for a gripper closing above it (paper, carpet, a plate's rim shadow).
     pub min_object_height_m: f64,
-    /// Depth continuity: neighbours are one surface while `|Δz| ≤ (z/f)·tan(max_incidence)
-    /// + jump_sigmas·σ(z)`, i.e. a surface seen at up to this angle from its normal, in
-    /// degrees. Default 80° (steeper surfaces are not seen reliably by any depth sensor).
+    /// Depth continuity: neighbours are one surface while
+    /// `|Δz| ≤ (z/f)·tan(max_incidence) + jump_sigmas·σ(z)`, i.e. a surface seen at up to this
+    /// angle from its normal, in degrees. Default 80° (steeper surfaces are not seen reliably
+    /// by any depth sensor).
     pub max_incidence_deg: f64,
     /// Noise allowance of the depth-continuity test, in σ (default 3, the inlier band).
     pub jump_sigmas: f64,
@@ -179,36 +180,81 @@ impl SegmentParams {
 
     fn check(&self, c: &mut Checker) {
         let s = self;
-        c.check("segment.noise_floor_m", s.noise_floor_m, s.noise_floor_m > 0.0, "> 0");
+        c.check(
+            "segment.noise_floor_m",
+            s.noise_floor_m,
+            s.noise_floor_m > 0.0,
+            "> 0",
+        );
         let q = s.noise_quadratic_per_m;
         c.check("segment.noise_quadratic_per_m", q, q >= 0.0, "≥ 0");
         let n = s.ransac_iterations as f64;
-        c.check("segment.ransac_iterations", n, (1.0..=1e6).contains(&n), "1..=1000000");
+        c.check(
+            "segment.ransac_iterations",
+            n,
+            (1.0..=1e6).contains(&n),
+            "1..=1000000",
+        );
         let n = s.ransac_samples as f64;
-        c.check("segment.ransac_samples", n, (3.0..=1e7).contains(&n), "3..=10000000");
+        c.check(
+            "segment.ransac_samples",
+            n,
+            (3.0..=1e7).contains(&n),
+            "3..=10000000",
+        );
         let v = s.plane_inlier_sigmas;
         c.check("segment.plane_inlier_sigmas", v, v > 0.0, "> 0");
         let v = s.refit_iterations as f64;
         c.check("segment.refit_iterations", v, v <= 100.0, "0..=100");
         let v = s.min_plane_fraction;
-        c.check("segment.min_plane_fraction", v, v > 0.0 && v <= 1.0, "in (0, 1]");
+        c.check(
+            "segment.min_plane_fraction",
+            v,
+            v > 0.0 && v <= 1.0,
+            "in (0, 1]",
+        );
         let v = s.object_height_sigmas;
         c.check("segment.object_height_sigmas", v, v >= 0.0, "≥ 0");
         let v = s.min_object_height_m;
         c.check("segment.min_object_height_m", v, v > 0.0, "> 0");
         let v = s.max_incidence_deg;
-        c.check("segment.max_incidence_deg", v, v > 0.0 && v < 90.0, "in (0, 90)");
-        c.check("segment.jump_sigmas", s.jump_sigmas, s.jump_sigmas >= 0.0, "≥ 0");
+        c.check(
+            "segment.max_incidence_deg",
+            v,
+            v > 0.0 && v < 90.0,
+            "in (0, 90)",
+        );
+        c.check(
+            "segment.jump_sigmas",
+            s.jump_sigmas,
+            s.jump_sigmas >= 0.0,
+            "≥ 0",
+        );
         let v = s.normal_half_window_px as f64;
-        c.check("segment.normal_half_window_px", v, (1.0..=32.0).contains(&v), "1..=32");
+        c.check(
+            "segment.normal_half_window_px",
+            v,
+            (1.0..=32.0).contains(&v),
+            "1..=32",
+        );
         let v = s.max_concave_angle_deg;
-        c.check("segment.max_concave_angle_deg", v, v > 0.0 && v <= 180.0, "in (0, 180]");
+        c.check(
+            "segment.max_concave_angle_deg",
+            v,
+            v > 0.0 && v <= 180.0,
+            "in (0, 180]",
+        );
         let v = s.min_object_area_m2;
         c.check("segment.min_object_area_m2", v, v >= 0.0, "≥ 0");
         let v = s.min_object_pixels as f64;
         c.check("segment.min_object_pixels", v, v >= 1.0, "≥ 1");
         let v = s.border_band_fraction;
-        c.check("segment.border_band_fraction", v, (0.0..=0.5).contains(&v), "in [0, 0.5]");
+        c.check(
+            "segment.border_band_fraction",
+            v,
+            (0.0..=0.5).contains(&v),
+            "in [0, 0.5]",
+        );
     }
 }
 
@@ -222,13 +268,23 @@ impl FootprintParams {
 
     fn check(&self, c: &mut Checker) {
         let r = self.resolution_m;
-        c.check("footprint.resolution_m", r, r > 0.0 && r <= 1.0, "in (0, 1] metres");
+        c.check(
+            "footprint.resolution_m",
+            r,
+            r > 0.0 && r <= 1.0,
+            "in (0, 1] metres",
+        );
         let v = self.extra_closing_cells as f64;
         c.check("footprint.extra_closing_cells", v, v <= 64.0, "0..=64");
         let v = self.simplify_cells;
         c.check("footprint.simplify_cells", v, v >= 0.0, "≥ 0");
         let v = self.max_cells as f64;
-        c.check("footprint.max_cells", v, (8.0..=65536.0).contains(&v), "8..=65536");
+        c.check(
+            "footprint.max_cells",
+            v,
+            (8.0..=65536.0).contains(&v),
+            "8..=65536",
+        );
     }
 }
 
@@ -264,15 +320,24 @@ mod tests {
                 "segment.max_incidence_deg"
             ]
         );
-        assert!(e.to_string().contains("segment.max_incidence_deg = 95 (expected in (0, 90))"));
+        assert!(e
+            .to_string()
+            .contains("segment.max_incidence_deg = 95 (expected in (0, 90))"));
     }
 
     #[test]
     fn params_round_trip_through_json_and_missing_fields_take_defaults() {
         let p: SegmentParams = serde_json::from_str(r#"{"seed": 7}"#).unwrap();
-        assert_eq!(p, SegmentParams { seed: 7, ..SegmentParams::default() });
+        assert_eq!(
+            p,
+            SegmentParams {
+                seed: 7,
+                ..SegmentParams::default()
+            }
+        );
         let f = FootprintParams::default();
-        let back: FootprintParams = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
+        let back: FootprintParams =
+            serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
         assert_eq!(back, f);
     }
 }

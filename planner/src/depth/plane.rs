@@ -47,7 +47,11 @@ impl Plane {
     fn through(n: Vec3, c: &Vec3) -> Option<Plane> {
         let n = n.try_normalize(0.0)?;
         let offset = -n.dot(c);
-        let (n, offset) = if offset < 0.0 { (-n, -offset) } else { (n, offset) };
+        let (n, offset) = if offset < 0.0 {
+            (-n, -offset)
+        } else {
+            (n, offset)
+        };
         Some(Plane {
             normal: n.into(),
             offset,
@@ -74,14 +78,15 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
         path: frame.source().to_path_buf(),
         message,
     };
-    let valid: Vec<Vec3> = frame.points().iter().flatten().copied().collect();
+    let points = frame.points();
+    let valid: Vec<usize> = (0..points.len()).filter(|&i| points[i].is_some()).collect();
     if valid.len() < 3 {
         return Err(no_plane(format!("{} valid pixels (3 needed)", valid.len())));
     }
     let mut rng = Rng::new(params.seed);
     let band = |p: &Vec3| params.plane_inlier_sigmas * params.sigma(p.z);
     let sample: Vec<(Vec3, f64)> = (0..params.ransac_samples)
-        .map(|_| valid[rng.below(valid.len())])
+        .filter_map(|_| points[valid[rng.below(valid.len())]])
         .map(|p| (p, band(&p)))
         .collect();
     let mut best: Option<(usize, Plane)> = None;
@@ -90,7 +95,10 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
         let Some(h) = plane_through(&a, &b, &c) else {
             continue;
         };
-        let score = sample.iter().filter(|(p, t)| h.height(p).abs() < *t).count();
+        let score = sample
+            .iter()
+            .filter(|(p, t)| h.height(p).abs() < *t)
+            .count();
         if best.is_none_or(|(s, _)| score > s) {
             best = Some((score, h));
         }
@@ -106,12 +114,12 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
     };
     debug_assert!(score > 0);
     for _ in 0..params.refit_iterations {
-        match refit(&valid, &plane, &band) {
+        match refit(points, &plane, &band) {
             Some(p) => plane = p,
             None => break,
         }
     }
-    let (inliers, rms_m) = inlier_stats(&valid, &plane, &band);
+    let (inliers, rms_m) = inlier_stats(points, &plane, &band);
     Ok(PlaneFit {
         plane,
         inliers,
@@ -131,9 +139,13 @@ fn plane_through(a: &Vec3, b: &Vec3, c: &Vec3) -> Option<Plane> {
 }
 
 /// Total least squares plane of the points within `band` of `plane`.
-fn refit(points: &[Vec3], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> Option<Plane> {
+fn refit(points: &[Option<Vec3>], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> Option<Plane> {
     let (mut n, mut sum, mut outer) = (0usize, Vec3::zeros(), Matrix3::zeros());
-    for p in points.iter().filter(|p| plane.height(p).abs() < band(p)) {
+    for p in points
+        .iter()
+        .flatten()
+        .filter(|p| plane.height(p).abs() < band(p))
+    {
         n += 1;
         sum += p;
         outer += p * p.transpose();
@@ -148,9 +160,13 @@ fn refit(points: &[Vec3], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> Option
     Plane::through(eig.eigenvectors.column(k).into_owned(), &c)
 }
 
-fn inlier_stats(points: &[Vec3], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> (usize, f64) {
+fn inlier_stats(
+    points: &[Option<Vec3>],
+    plane: &Plane,
+    band: &impl Fn(&Vec3) -> f64,
+) -> (usize, f64) {
     let (mut n, mut ss) = (0usize, 0.0);
-    for p in points {
+    for p in points.iter().flatten() {
         let h = plane.height(p);
         if h.abs() < band(p) {
             n += 1;
@@ -170,7 +186,12 @@ mod tests {
     /// quarter of it: the plane is `n = (0, 0, −1)`, offset 1, and the box is not on it.
     #[test]
     fn the_floor_is_found_despite_a_box_and_faces_the_camera() {
-        let k = Intrinsics { fx: 100.0, fy: 100.0, cx: 31.5, cy: 23.5 };
+        let k = Intrinsics {
+            fx: 100.0,
+            fy: 100.0,
+            cx: 31.5,
+            cy: 23.5,
+        };
         let depth: Vec<Option<f64>> = (0..64 * 48)
             .map(|i| Some(if i % 64 < 32 && i / 64 < 24 { 0.9 } else { 1.0 }))
             .collect();

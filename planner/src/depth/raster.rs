@@ -67,7 +67,12 @@ pub fn fill_holes(mask: &mut Mask) {
     }
     while let Some(i) = stack.pop() {
         let (c, r) = (i % w, i / w);
-        for (cc, rr) in [(c + 1, r), (c.wrapping_sub(1), r), (c, r + 1), (c, r.wrapping_sub(1))] {
+        for (cc, rr) in [
+            (c + 1, r),
+            (c.wrapping_sub(1), r),
+            (c, r + 1),
+            (c, r.wrapping_sub(1)),
+        ] {
             if cc < w && rr < h {
                 let j = rr * w + cc;
                 if !outside[j] && !mask.pixels[j] {
@@ -124,7 +129,10 @@ mod tests {
         Mask {
             width: rows[0].len(),
             height: rows.len(),
-            pixels: rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(),
+            pixels: rows
+                .iter()
+                .flat_map(|r| r.chars().map(|c| c == '#'))
+                .collect(),
         }
     }
 
@@ -143,6 +151,9 @@ mod tests {
         let mut p = mask(&["##..", "##..", "..##", "..##"]);
         remove_pinches(&mut p);
         assert_eq!(p.pixels.iter().filter(|&&x| x).count(), 9);
-        assert!(p.get(2, 1), "the pinch at (2,1)–(1,2) is filled on the right");
+        assert!(
+            p.get(2, 1),
+            "the pinch at (2,1)–(1,2) is filled on the right"
+        );
     }
 }

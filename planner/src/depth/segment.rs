@@ -56,7 +56,9 @@ pub struct Segmentation {
 impl Segmentation {
     /// The object at `(col, row)`, if any.
     pub fn object_at(&self, col: usize, row: usize) -> Option<usize> {
-        let l = *self.labels.get(row.checked_mul(self.width)?.checked_add(col)?)?;
+        let l = *self
+            .labels
+            .get(row.checked_mul(self.width)?.checked_add(col)?)?;
         (col < self.width && l != NO_LABEL).then_some(l as usize)
     }
 
@@ -150,7 +152,11 @@ fn grow(
     const N4: [(i64, i64, f64); 4] = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0)];
     const D: f64 = std::f64::consts::SQRT_2;
     const N8: [(i64, i64, f64); 4] = [(1, 1, D), (-1, 1, D), (1, -1, D), (-1, -1, D)];
-    let nbrs: Vec<(i64, i64, f64)> = if eight { [N4, N8].concat() } else { N4.to_vec() };
+    let nbrs: Vec<(i64, i64, f64)> = if eight {
+        [N4, N8].concat()
+    } else {
+        N4.to_vec()
+    };
     let mut labels = vec![NO_LABEL; w * h];
     let mut regions: Vec<Vec<usize>> = Vec::new();
     let mut stack = Vec::new();
@@ -200,7 +206,12 @@ fn dead_border(frame: &DepthFrame, band: usize) -> Vec<bool> {
     }
     while let Some(i) = stack.pop() {
         let (c, r) = (i % w, i / w);
-        for (cc, rr) in [(c + 1, r), (c.wrapping_sub(1), r), (c, r + 1), (c, r.wrapping_sub(1))] {
+        for (cc, rr) in [
+            (c + 1, r),
+            (c.wrapping_sub(1), r),
+            (c, r + 1),
+            (c, r.wrapping_sub(1)),
+        ] {
             if cc < w && rr < h && near_edge(cc, rr) {
                 let j = rr * w + cc;
                 if !out[j] && pts[j].is_none() {
@@ -226,7 +237,12 @@ fn describe(
     let (mut ranges, mut heights, mut area, mut border) = (Vec::new(), Vec::new(), 0.0, false);
     for &i in region {
         let (c, r) = (i % w, i / w);
-        bbox = [bbox[0].min(c), bbox[1].min(r), bbox[2].max(c), bbox[3].max(r)];
+        bbox = [
+            bbox[0].min(c),
+            bbox[1].min(r),
+            bbox[2].max(c),
+            bbox[3].max(r),
+        ];
         if let Some(p) = frame.points()[i] {
             ranges.push(p.norm());
             heights.push(plane.height(&p));
@@ -256,7 +272,8 @@ pub(crate) fn quantile(v: &mut [f64], q: f64) -> f64 {
         return 0.0;
     }
     let k = ((v.len() - 1) as f64 * q).round() as usize;
-    *v.select_nth_unstable_by(k.min(v.len() - 1), f64::total_cmp).1
+    *v.select_nth_unstable_by(k.min(v.len() - 1), f64::total_cmp)
+        .1
 }
 
 /// Sorts objects by distance (ties by bounding box), sets their ids, and returns the new id of
@@ -265,7 +282,9 @@ fn renumber_by_distance(objects: &mut Vec<DepthObject>) -> Vec<u32> {
     let mut idx: Vec<usize> = (0..objects.len()).collect();
     idx.sort_by(|&a, &b| {
         let (x, y) = (&objects[a], &objects[b]);
-        x.distance_m.total_cmp(&y.distance_m).then(x.bbox.cmp(&y.bbox))
+        x.distance_m
+            .total_cmp(&y.distance_m)
+            .then(x.bbox.cmp(&y.bbox))
     });
     let mut order = vec![0u32; objects.len()];
     let mut sorted = Vec::with_capacity(objects.len());

@@ -86,7 +86,11 @@ pub fn parse_depth_png(
 }
 
 /// Adds the colour PNG `bytes` (read from `origin`) to `frame`; sizes must match.
-pub fn attach_rgb(frame: DepthFrame, origin: &Path, bytes: &[u8]) -> Result<DepthFrame, InputError> {
+pub fn attach_rgb(
+    frame: DepthFrame,
+    origin: &Path,
+    bytes: &[u8],
+) -> Result<DepthFrame, InputError> {
     let rgb = decode(origin, bytes)?.to_rgb8();
     let (w, h) = (frame.width() as u32, frame.height() as u32);
     if rgb.dimensions() != (w, h) {
@@ -99,10 +103,12 @@ pub fn attach_rgb(frame: DepthFrame, origin: &Path, bytes: &[u8]) -> Result<Dept
         });
     }
     let pixels = rgb.pixels().map(|p| p.0).collect();
-    frame.with_rgb(pixels).ok_or_else(|| InputError::CorruptData {
-        path: origin.to_path_buf(),
-        message: "the colour image does not fill the frame".into(),
-    })
+    frame
+        .with_rgb(pixels)
+        .ok_or_else(|| InputError::CorruptData {
+            path: origin.to_path_buf(),
+            message: "the colour image does not fill the frame".into(),
+        })
 }
 
 #[cfg(test)]
@@ -122,7 +128,12 @@ mod tests {
         let mut d = image::ImageBuffer::<image::Luma<u16>, _>::new(4, 3);
         d.put_pixel(2, 1, image::Luma([1500]));
         d.put_pixel(0, 0, image::Luma([700]));
-        let k = Intrinsics { fx: 500.0, fy: 500.0, cx: 2.0, cy: 0.0 };
+        let k = Intrinsics {
+            fx: 500.0,
+            fy: 500.0,
+            cx: 2.0,
+            cy: 0.0,
+        };
         let f = parse_depth_png(Path::new("d.png"), &png(DynamicImage::ImageLuma16(d)), k).unwrap();
         assert_eq!(f.valid_count(), 2);
         let p = f.point(2, 1).unwrap();
@@ -135,7 +146,10 @@ mod tests {
         let img = DynamicImage::ImageLuma8(image::GrayImage::new(4, 3));
         let e = parse_depth_png(Path::new("d8.png"), &png(img), Intrinsics::default()).unwrap_err();
         assert!(matches!(e, InputError::BitDepth { .. }), "{e}");
-        assert!(e.to_string().starts_with("d8.png: wrong pixel format L8"), "{e}");
+        assert!(
+            e.to_string().starts_with("d8.png: wrong pixel format L8"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -144,6 +158,9 @@ mod tests {
         let f = parse_depth_png(Path::new("d.png"), &png(d), Intrinsics::default()).unwrap();
         let c = png(DynamicImage::ImageRgb8(image::RgbImage::new(5, 3)));
         let e = attach_rgb(f, Path::new("c.png"), &c).unwrap_err();
-        assert!(e.to_string().contains("c.png: the colour image is 5×3"), "{e}");
+        assert!(
+            e.to_string().contains("c.png: the colour image is 5×3"),
+            "{e}"
+        );
     }
 }

@@ -55,7 +55,11 @@ impl Intrinsics {
 
     /// The camera-frame point of pixel `(col, row)` at depth `z` (along the optical axis).
     pub fn back_project(&self, col: f64, row: f64, z: f64) -> Vec3 {
-        Vec3::new((col - self.cx) * z / self.fx, (row - self.cy) * z / self.fy, z)
+        Vec3::new(
+            (col - self.cx) * z / self.fx,
+            (row - self.cy) * z / self.fy,
+            z,
+        )
     }
 
     /// The pixel `(col, row)` that sees camera-frame point `p` (`None` behind the camera).
@@ -68,11 +72,13 @@ impl Intrinsics {
     /// not those of a pinhole camera (RMS reprojection error above `max_rms_px`).
     pub fn fit(frame: &DepthFrame, min_points: usize, max_rms_px: f64) -> Option<Intrinsics> {
         let (mut sx, mut sy) = (LineFit::default(), LineFit::default());
-        for (i, p) in frame.points().iter().enumerate() {
-            if let Some(p) = p {
-                let (c, r) = ((i % frame.width()) as f64, (i / frame.width()) as f64);
-                sx.add(p.x / p.z, c);
-                sy.add(p.y / p.z, r);
+        // Every FIT_STRIDE-th row and column: ~20 k of a VGA frame's points fix four numbers.
+        for r in (0..frame.height()).step_by(FIT_STRIDE) {
+            for c in (0..frame.width()).step_by(FIT_STRIDE) {
+                if let Some(p) = frame.point(c, r) {
+                    sx.add(p.x / p.z, c as f64);
+                    sy.add(p.y / p.z, r as f64);
+                }
             }
         }
         if sx.n < min_points as f64 {
@@ -85,6 +91,9 @@ impl Intrinsics {
         (k.is_valid() && rms.max(0.0).sqrt() <= max_rms_px).then_some(k)
     }
 }
+
+/// Row and column stride of the points [`Intrinsics::fit`] uses.
+const FIT_STRIDE: usize = 4;
 
 /// Running sums of a 1D least-squares line `y = a·x + b`.
 #[derive(Default)]
@@ -109,7 +118,7 @@ impl LineFit {
 
     fn solve(&self) -> Option<(f64, f64)> {
         let det = self.n * self.xx - self.x * self.x;
-        if !(det.abs() > f64::EPSILON * self.n * self.xx) {
+        if det.abs() <= f64::EPSILON * self.n * self.xx || !det.is_finite() {
             return None;
         }
         let a = (self.n * self.xy - self.x * self.y) / det;
@@ -133,7 +142,10 @@ pub fn read_depth_frame(
     k: Intrinsics,
     rgb: Option<&Path>,
 ) -> Result<DepthFrame, super::InputError> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let frame = match ext.as_deref() {
         Some("pcd") => super::pcd::read_pcd(path)?,
         Some("png") => super::depth_png::read_depth_png(path, k, None)?,
@@ -219,9 +231,8 @@ impl DepthFrame {
             .iter()
             .enumerate()
             .map(|(i, z)| {
-                z.filter(|z| z.is_finite() && *z > 0.0).map(|z| {
-                    intrinsics.back_project((i % width) as f64, (i / width) as f64, z)
-                })
+                z.filter(|z| z.is_finite() && *z > 0.0)
+                    .map(|z| intrinsics.back_project((i % width) as f64, (i / width) as f64, z))
             })
             .collect();
         Self::new(source, width, height, points, None, Some(intrinsics))
@@ -308,8 +319,13 @@ mod tests {
         let p = f.point(10, 7).unwrap();
         let [u, v] = k.project(&p).unwrap();
         assert!((u - 10.0).abs() < 1e-12 && (v - 7.0).abs() < 1e-12);
-        let fit = Intrinsics::fit(&f, 100, 1e-6).unwrap();
-        for (a, b) in [(fit.fx, k.fx), (fit.fy, k.fy), (fit.cx, k.cx), (fit.cy, k.cy)] {
+        let fit = Intrinsics::fit(&f, 50, 1e-6).unwrap();
+        for (a, b) in [
+            (fit.fx, k.fx),
+            (fit.fy, k.fy),
+            (fit.cx, k.cx),
+            (fit.cy, k.cy),
+        ] {
             assert!((a - b).abs() < 1e-6, "{a} vs {b}");
         }
     }

@@ -43,20 +43,8 @@ pub fn read_pcd(path: &Path) -> Result<DepthFrame, InputError> {
 /// Parses an organised `.pcd` file from memory (`origin` names it in errors).
 pub fn parse_pcd(origin: &Path, bytes: &[u8]) -> Result<DepthFrame, InputError> {
     let (header, data) = PcdHeader::parse(origin, bytes)?;
-    let columns = decode(origin, &header, data)?;
-    let n = header.points;
-    let mut points = Vec::with_capacity(n);
-    let mut colours = columns.rgb.as_ref().map(|_| Vec::with_capacity(n));
-    for i in 0..n {
-        let p = Vec3::new(columns.x[i], columns.y[i], columns.z[i]);
-        let ok = p.iter().all(|c| c.is_finite()) && p.z > 0.0;
-        points.push(ok.then_some(p));
-        if let (Some(out), Some(rgb)) = (colours.as_mut(), columns.rgb.as_ref()) {
-            let v = rgb[i];
-            out.push([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
-        }
-    }
-    let frame = DepthFrame::new(origin, header.width, header.height, points, colours, None)
+    let Cloud { points, rgb } = decode(origin, &header, data)?;
+    let frame = DepthFrame::new(origin, header.width, header.height, points, rgb, None)
         .ok_or_else(|| InputError::CorruptData {
             path: origin.to_path_buf(),
             message: "the decoded points do not fill the organised grid".into(),
@@ -65,15 +53,23 @@ pub fn parse_pcd(origin: &Path, bytes: &[u8]) -> Result<DepthFrame, InputError> 
     Ok(frame.with_intrinsics(k))
 }
 
-/// The decoded columns the frame needs.
-struct Columns {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    z: Vec<f64>,
-    rgb: Option<Vec<u32>>,
+/// The decoded points (`None`: no reading) and colours.
+struct Cloud {
+    points: Vec<Option<Vec3>>,
+    rgb: Option<Vec<[u8; 3]>>,
 }
 
-fn decode(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Columns, InputError> {
+/// Step 3: a point with finite `x y z` and `z > 0`, or no reading.
+fn point(x: f64, y: f64, z: f64) -> Option<Vec3> {
+    (x.is_finite() && y.is_finite() && z.is_finite() && z > 0.0).then(|| Vec3::new(x, y, z))
+}
+
+/// Packed `0x00RRGGBB` → `[r, g, b]`.
+fn unpack(v: u32) -> [u8; 3] {
+    [(v >> 16) as u8, (v >> 8) as u8, v as u8]
+}
+
+fn decode(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Cloud, InputError> {
     match h.data {
         DataKind::Ascii => decode_ascii(origin, h, data),
         DataKind::Binary => {
@@ -81,12 +77,16 @@ fn decode(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Columns, InputErr
             if data.len() < need {
                 return Err(truncated(origin, "binary data", need, data.len()));
             }
-            Ok(columns(h, |f, i| &data[i * h.point_size() + f.offset..][..f.size]))
+            Ok(assemble(h, |f, i| {
+                &data[i * h.point_size() + f.offset..][..f.size]
+            }))
         }
         DataKind::BinaryCompressed => {
             let raw = decompress(origin, h, data)?;
             let n = h.points;
-            Ok(columns(h, |f, i| &raw[n * f.offset + i * f.size..][..f.size]))
+            Ok(assemble(h, |f, i| {
+                &raw[n * f.offset + i * f.size..][..f.size]
+            }))
         }
     }
 }
@@ -100,22 +100,28 @@ fn truncated(origin: &Path, what: &str, expected: usize, found: usize) -> InputE
     }
 }
 
-/// The x, y, z and colour columns, reading field `f` of point `i` through `at` (which returns
-/// exactly `f.size` bytes; the header guarantees x, y, z are `F` of 4 or 8 bytes, count 1).
-fn columns<'a>(h: &PcdHeader, at: impl Fn(&PcdField, usize) -> &'a [u8]) -> Columns {
-    let float = |name: &str| -> Vec<f64> {
-        let f = h.field(name).expect("validated header has x y z");
-        (0..h.points).map(|i| le_float(at(f, i))).collect()
+/// The points and colours, reading field `f` of point `i` through `at` (which returns exactly
+/// `f.size` bytes; the header guarantees x, y, z are `F` of 4 or 8 bytes, count 1).
+fn assemble<'a>(h: &PcdHeader, at: impl Fn(&PcdField, usize) -> &'a [u8]) -> Cloud {
+    let (Some(fx), Some(fy), Some(fz)) = (h.field("x"), h.field("y"), h.field("z")) else {
+        return Cloud {
+            points: Vec::new(),
+            rgb: None,
+        };
     };
+    let points = (0..h.points)
+        .map(|i| {
+            point(
+                le_float(at(fx, i)),
+                le_float(at(fy, i)),
+                le_float(at(fz, i)),
+            )
+        })
+        .collect();
     let rgb = h
         .colour_field()
-        .map(|f| (0..h.points).map(|i| le_u32(at(f, i))).collect());
-    Columns {
-        x: float("x"),
-        y: float("y"),
-        z: float("z"),
-        rgb,
-    }
+        .map(|f| (0..h.points).map(|i| unpack(le_u32(at(f, i)))).collect());
+    Cloud { points, rgb }
 }
 
 fn le_float(b: &[u8]) -> f64 {
@@ -162,55 +168,60 @@ fn decompress(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Vec<u8>, Inpu
     Ok(raw)
 }
 
-fn decode_ascii(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Columns, InputError> {
-    let text = std::str::from_utf8(data).map_err(|e| InputError::CorruptData {
+fn decode_ascii(origin: &Path, h: &PcdHeader, data: &[u8]) -> Result<Cloud, InputError> {
+    let corrupt = |message: String| InputError::CorruptData {
         path: origin.to_path_buf(),
-        message: format!("ascii data is not UTF-8: {e}"),
-    })?;
-    let lines = text.lines().filter(|l| !l.trim().is_empty());
-    let values: usize = h.fields.iter().map(|f| f.count).sum();
-    let (ix, iy, iz) = (h.value_index("x"), h.value_index("y"), h.value_index("z"));
-    let icol = h.colour_field().and_then(|f| h.value_index(&f.name));
-    let mut c = Columns {
-        x: Vec::with_capacity(h.points),
-        y: Vec::with_capacity(h.points),
-        z: Vec::with_capacity(h.points),
-        rgb: icol.map(|_| Vec::with_capacity(h.points)),
+        message,
     };
+    let text =
+        std::str::from_utf8(data).map_err(|e| corrupt(format!("ascii data is not UTF-8: {e}")))?;
+    let values: usize = h.fields.iter().map(|f| f.count).sum();
+    let colour = h.colour_field();
+    let index = |name: &str| h.value_index(name);
+    let icol = colour.and_then(|f| index(&f.name));
+    let (ix, iy, iz) = (index("x"), index("y"), index("z"));
+    let mut cloud = Cloud {
+        points: Vec::with_capacity(h.points),
+        rgb: colour.map(|_| Vec::with_capacity(h.points)),
+    };
+    let lines = text.lines().filter(|l| !l.trim().is_empty());
     for (row, line) in lines.take(h.points).enumerate() {
         let tok: Vec<&str> = line.split_whitespace().collect();
         if tok.len() != values {
-            return Err(InputError::CorruptData {
-                path: origin.to_path_buf(),
-                message: format!(
-                    "ascii point {row} has {} values, the header {values}",
-                    tok.len()
-                ),
-            });
+            let n = tok.len();
+            return Err(corrupt(format!(
+                "ascii point {row} has {n} values, the header {values}"
+            )));
         }
         let num = |k: Option<usize>| -> Result<f64, InputError> {
             let t = k.and_then(|k| tok.get(k)).copied().unwrap_or("nan");
-            parse_ascii(t).ok_or_else(|| InputError::CorruptData {
-                path: origin.to_path_buf(),
-                message: format!("ascii point {row}: `{t}` is not a number"),
-            })
+            parse_ascii(t)
+                .ok_or_else(|| corrupt(format!("ascii point {row}: `{t}` is not a number")))
         };
         // A 4-byte float field holds what a binary file of the same cloud would: an `f32`.
         let single = |name: &str, v: f64| match h.field(name) {
             Some(f) if f.size == 4 => v as f32 as f64,
             _ => v,
         };
-        c.x.push(single("x", num(ix)?));
-        c.y.push(single("y", num(iy)?));
-        c.z.push(single("z", num(iz)?));
-        if let (Some(out), Some(f)) = (c.rgb.as_mut(), h.colour_field()) {
-            out.push(ascii_colour(f, num(icol)?));
+        let (x, y, z) = (
+            single("x", num(ix)?),
+            single("y", num(iy)?),
+            single("z", num(iz)?),
+        );
+        cloud.points.push(point(x, y, z));
+        if let (Some(out), Some(f)) = (cloud.rgb.as_mut(), colour) {
+            out.push(unpack(ascii_colour(f, num(icol)?)));
         }
     }
-    if c.x.len() < h.points {
-        return Err(truncated(origin, "ascii data (in lines)", h.points, c.x.len()));
+    if cloud.points.len() < h.points {
+        return Err(truncated(
+            origin,
+            "ascii data (in lines)",
+            h.points,
+            cloud.points.len(),
+        ));
     }
-    Ok(c)
+    Ok(cloud)
 }
 
 fn parse_ascii(t: &str) -> Option<f64> {

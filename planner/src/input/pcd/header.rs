@@ -68,7 +68,9 @@ impl PcdHeader {
                 return Err(bad("the header has no DATA line".into()));
             };
             if pos + end > MAX_HEADER_BYTES {
-                return Err(bad(format!("no DATA line in the first {MAX_HEADER_BYTES} bytes")));
+                return Err(bad(format!(
+                    "no DATA line in the first {MAX_HEADER_BYTES} bytes"
+                )));
             }
             let line = std::str::from_utf8(&rest[..end])
                 .map_err(|_| bad(format!("header line at byte {pos} is not text")))?;
@@ -235,9 +237,9 @@ impl RawHeader {
         for axis in ["x", "y", "z"] {
             match out.iter().find(|f| f.name == axis) {
                 None => p.push(format!("no field `{axis}`")),
-                Some(f) if f.kind != 'F' || f.count != 1 => {
-                    p.push(format!("field `{axis}` must be one float (TYPE F, COUNT 1)"))
-                }
+                Some(f) if f.kind != 'F' || f.count != 1 => p.push(format!(
+                    "field `{axis}` must be one float (TYPE F, COUNT 1)"
+                )),
                 Some(_) => {}
             }
         }
@@ -253,12 +255,18 @@ fn field(
     offset: usize,
     p: &mut Vec<String>,
 ) -> Option<PcdField> {
-    let size_n = size.parse::<usize>().ok().filter(|s| [1, 2, 4, 8].contains(s));
+    let size_n = size
+        .parse::<usize>()
+        .ok()
+        .filter(|s| [1, 2, 4, 8].contains(s));
     let kind_c = match kind {
         "F" | "U" | "I" => kind.chars().next(),
         _ => None,
     };
-    let count_n = count.parse::<usize>().ok().filter(|&c| (1..=1024).contains(&c));
+    let count_n = count
+        .parse::<usize>()
+        .ok()
+        .filter(|&c| (1..=1024).contains(&c));
     let (Some(size), Some(kind), Some(count)) = (size_n, kind_c, count_n) else {
         p.push(format!(
             "field `{name}`: SIZE `{size}` (1, 2, 4 or 8), TYPE `{kind}` (F, U or I), \
@@ -267,7 +275,9 @@ fn field(
         return None;
     };
     if kind == 'F' && size != 4 && size != 8 {
-        p.push(format!("field `{name}`: a float must be 4 or 8 bytes, not {size}"));
+        p.push(format!(
+            "field `{name}`: a float must be 4 or 8 bytes, not {size}"
+        ));
         return None;
     }
     Some(PcdField {
@@ -286,7 +296,10 @@ fn viewpoint(v: &Option<Vec<String>>, p: &mut Vec<String>) -> [f64; 7] {
     match <[f64; 7]>::try_from(nums.as_slice()) {
         Ok(a) if v.len() == 7 && a.iter().all(|x| x.is_finite()) => a,
         _ => {
-            p.push(format!("VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz), got `{}`", v.join(" ")));
+            p.push(format!(
+                "VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz), got `{}`",
+                v.join(" ")
+            ));
             identity
         }
     }
@@ -306,7 +319,9 @@ fn check_grid(w: Option<usize>, h: Option<usize>, n: Option<usize>, p: &mut Vec<
         _ => {}
     }
     if h <= 1 {
-        p.push(format!("HEIGHT {h}: an unorganised cloud is not a depth frame"));
+        p.push(format!(
+            "HEIGHT {h}: an unorganised cloud is not a depth frame"
+        ));
     }
     if w == 0 {
         p.push("WIDTH 0".into());

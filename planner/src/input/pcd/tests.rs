@@ -20,13 +20,21 @@ fn cloud() -> Vec<([f32; 3], u32)> {
 
 fn binary(compressed: bool) -> Vec<u8> {
     let pts = cloud();
-    let kind = if compressed { "binary_compressed" } else { "binary" };
+    let kind = if compressed {
+        "binary_compressed"
+    } else {
+        "binary"
+    };
     let mut out = format!("{HEADER}DATA {kind}\n").into_bytes();
     let mut raw = Vec::new();
     if compressed {
         for f in 0..4 {
             for (p, c) in &pts {
-                let v = if f < 3 { p[f].to_le_bytes() } else { c.to_le_bytes() };
+                let v = if f < 3 {
+                    p[f].to_le_bytes()
+                } else {
+                    c.to_le_bytes()
+                };
                 raw.extend_from_slice(&v);
             }
         }
@@ -85,19 +93,32 @@ fn short_data_is_truncated() {
         let cut = &bytes[..bytes.len() - 10];
         let e = parse_pcd(o, cut).unwrap_err();
         assert!(
-            matches!(e, InputError::Truncated { .. }) || matches!(e, InputError::CorruptData { .. }),
+            matches!(e, InputError::Truncated { .. })
+                || matches!(e, InputError::CorruptData { .. }),
             "{e}"
         );
         assert!(e.to_string().starts_with("t.pcd: "), "{e}");
     }
     let e = parse_pcd(o, &binary(false)[..HEADER.len() + 12 + 40]).unwrap_err();
-    assert!(matches!(e, InputError::Truncated { expected: 96, found: 40, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            InputError::Truncated {
+                expected: 96,
+                found: 40,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]
 fn inconsistent_headers_list_every_problem() {
     let o = Path::new("h.pcd");
-    let text = HEADER.replace("SIZE 4 4 4 4", "SIZE 4 4 4").replace("POINTS 6", "POINTS 7")
+    let text = HEADER
+        .replace("SIZE 4 4 4 4", "SIZE 4 4 4")
+        .replace("POINTS 6", "POINTS 7")
         + "DATA binary\n";
     let e = parse_pcd(o, text.as_bytes()).unwrap_err();
     let m = e.to_string();
@@ -107,14 +128,30 @@ fn inconsistent_headers_list_every_problem() {
 
     let cases = [
         (HEADER.to_string(), "no DATA line"),
-        (HEADER.replace("FIELDS x y z rgb", "FIELDS a y z rgb") + "DATA ascii\n", "no field `x`"),
-        (HEADER.replace("HEIGHT 2", "HEIGHT 1").replace("POINTS 6", "POINTS 3") + "DATA ascii\n",
-         "unorganised"),
+        (
+            HEADER.replace("FIELDS x y z rgb", "FIELDS a y z rgb") + "DATA ascii\n",
+            "no field `x`",
+        ),
+        (
+            HEADER
+                .replace("HEIGHT 2", "HEIGHT 1")
+                .replace("POINTS 6", "POINTS 3")
+                + "DATA ascii\n",
+            "unorganised",
+        ),
         (HEADER.to_string() + "DATA lzma\n", "unknown DATA kind"),
-        (HEADER.replace("TYPE F F F U", "TYPE F F F Q") + "DATA ascii\n", "TYPE `Q`"),
-        (HEADER.replace("VIEWPOINT 0 0 0 1 0 0 0", "VIEWPOINT 0 0 1") + "DATA ascii\n",
-         "VIEWPOINT needs 7 numbers"),
-        (HEADER.replace("SIZE 4 4 4 4", "SIZE 2 4 4 4") + "DATA ascii\n", "float must be 4 or 8"),
+        (
+            HEADER.replace("TYPE F F F U", "TYPE F F F Q") + "DATA ascii\n",
+            "TYPE `Q`",
+        ),
+        (
+            HEADER.replace("VIEWPOINT 0 0 0 1 0 0 0", "VIEWPOINT 0 0 1") + "DATA ascii\n",
+            "VIEWPOINT needs 7 numbers",
+        ),
+        (
+            HEADER.replace("SIZE 4 4 4 4", "SIZE 2 4 4 4") + "DATA ascii\n",
+            "float must be 4 or 8",
+        ),
     ];
     for (text, want) in cases {
         let e = parse_pcd(o, text.as_bytes()).unwrap_err();
@@ -128,7 +165,10 @@ fn a_wrong_uncompressed_size_or_corrupt_lzf_is_an_error() {
     let mut b = binary(true);
     let at = b.len() - (b.len() - HEADER.len() - "DATA binary_compressed\n".len()) + 4;
     b[at] = b[at].wrapping_add(1);
-    assert!(matches!(parse_pcd(o, &b).unwrap_err(), InputError::PcdHeader { .. }));
+    assert!(matches!(
+        parse_pcd(o, &b).unwrap_err(),
+        InputError::PcdHeader { .. }
+    ));
     let mut b = binary(true);
     let n = b.len();
     b[n - 3] = 0xFF; // a back-reference far before the start
