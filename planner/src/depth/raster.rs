@@ -136,11 +136,15 @@ mod tests {
         }
     }
 
+    /// Two 3×3 blocks one column apart, closed with the 5-cell disc (a cross): the gap's
+    /// middle cell has all four neighbours after dilation and stays; its top and bottom cells
+    /// lack the cell above/below and go; nothing outside the blocks' bounding box is set.
     #[test]
     fn closing_bridges_a_one_cell_gap_and_keeps_the_extent() {
-        let m = mask(&[".......", ".##.##.", ".##.##.", "......."]);
+        let m = mask(&[".........", ".###.###.", ".###.###.", ".###.###.", "........."]);
         let c = close(&m, 1);
-        assert_eq!(c, mask(&[".......", ".#####.", ".#####.", "......."]));
+        let want = mask(&[".........", ".###.###.", ".#######.", ".###.###.", "........."]);
+        assert_eq!(c, want);
     }
 
     #[test]
