@@ -31,6 +31,10 @@ pub struct SegmentParams {
     pub plane_inlier_sigmas: f64,
     /// Least-squares refits on the inliers after RANSAC. Default 2 (the inlier set settles).
     pub refit_iterations: usize,
+    /// The refits use every `refit_stride`-th row and column. Default 2: a quarter of a VGA
+    /// frame's ~200 k inliers still pins the plane to `σ/√N` ≈ 0.01 mm, at a quarter of the
+    /// cost (the final inlier count and RMS use every pixel).
+    pub refit_stride: usize,
     /// Smallest fraction of the valid pixels on the plane for it to count as the support.
     /// Default 0.1: below that the "plane" is a side of some object.
     pub min_plane_fraction: f64,
@@ -80,6 +84,7 @@ impl Default for SegmentParams {
             ransac_samples: 4000,
             plane_inlier_sigmas: 3.0,
             refit_iterations: 2,
+            refit_stride: 2,
             min_plane_fraction: 0.1,
             object_height_sigmas: 4.0,
             min_object_height_m: 0.01,
@@ -206,6 +211,13 @@ impl SegmentParams {
         c.check("segment.plane_inlier_sigmas", v, v > 0.0, "> 0");
         let v = s.refit_iterations as f64;
         c.check("segment.refit_iterations", v, v <= 100.0, "0..=100");
+        let v = s.refit_stride as f64;
+        c.check(
+            "segment.refit_stride",
+            v,
+            (1.0..=64.0).contains(&v),
+            "1..=64",
+        );
         let v = s.min_plane_fraction;
         c.check(
             "segment.min_plane_fraction",

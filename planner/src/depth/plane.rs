@@ -4,8 +4,9 @@
 //!    `plane_inlier_sigmas · σ(z)`.
 //! 2. `ransac_iterations` times: the plane through three of them (collinear triples skipped);
 //!    keep the one with the most sampled inliers (the first on ties).
-//! 3. `refit_iterations` times: the inliers among *all* valid pixels, and the total least
-//!    squares plane through them (centroid and the covariance's smallest eigenvector).
+//! 3. `refit_iterations` times: the inliers among the valid pixels of every `refit_stride`-th
+//!    row and column, and the total least squares plane through them (centroid and the
+//!    covariance's smallest eigenvector); the final inlier count and RMS use every pixel.
 //! 4. Orient the normal towards the camera: `height(p) = n·p + offset`, `offset > 0` being the
 //!    camera's height above the plane.
 
@@ -113,8 +114,9 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
         )));
     };
     debug_assert!(score > 0);
+    let strided: Vec<Vec3> = strided_points(frame, params.refit_stride);
     for _ in 0..params.refit_iterations {
-        match refit(points, &plane, &band) {
+        match refit(&strided, &plane, &band) {
             Some(p) => plane = p,
             None => break,
         }
@@ -138,14 +140,23 @@ fn plane_through(a: &Vec3, b: &Vec3, c: &Vec3) -> Option<Plane> {
     Plane::through(n, a)
 }
 
+/// The valid points of every `stride`-th row and column.
+fn strided_points(frame: &DepthFrame, stride: usize) -> Vec<Vec3> {
+    let s = stride.max(1);
+    (0..frame.height())
+        .step_by(s)
+        .flat_map(|r| {
+            (0..frame.width())
+                .step_by(s)
+                .filter_map(move |c| frame.point(c, r))
+        })
+        .collect()
+}
+
 /// Total least squares plane of the points within `band` of `plane`.
-fn refit(points: &[Option<Vec3>], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> Option<Plane> {
+fn refit(points: &[Vec3], plane: &Plane, band: &impl Fn(&Vec3) -> f64) -> Option<Plane> {
     let (mut n, mut sum, mut outer) = (0usize, Vec3::zeros(), Matrix3::zeros());
-    for p in points
-        .iter()
-        .flatten()
-        .filter(|p| plane.height(p).abs() < band(p))
-    {
+    for p in points.iter().filter(|p| plane.height(p).abs() < band(p)) {
         n += 1;
         sum += p;
         outer += p * p.transpose();

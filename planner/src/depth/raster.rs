@@ -141,9 +141,21 @@ mod tests {
     /// lack the cell above/below and go; nothing outside the blocks' bounding box is set.
     #[test]
     fn closing_bridges_a_one_cell_gap_and_keeps_the_extent() {
-        let m = mask(&[".........", ".###.###.", ".###.###.", ".###.###.", "........."]);
+        let m = mask(&[
+            ".........",
+            ".###.###.",
+            ".###.###.",
+            ".###.###.",
+            ".........",
+        ]);
         let c = close(&m, 1);
-        let want = mask(&[".........", ".###.###.", ".#######.", ".###.###.", "........."]);
+        let want = mask(&[
+            ".........",
+            ".###.###.",
+            ".#######.",
+            ".###.###.",
+            ".........",
+        ]);
         assert_eq!(c, want);
     }
 
