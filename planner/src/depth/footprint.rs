@@ -76,6 +76,30 @@ impl TableFrame {
     }
 }
 
+/// A point of the plan mapped back: table frame, camera frame (on the plane), image pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MappedPoint {
+    /// Table-frame coordinates, metres.
+    pub table: [f64; 2],
+    /// The point on the plane, camera frame, metres.
+    pub camera: [f64; 3],
+    /// The image pixel `[col, row]` seeing it (pixel centres at integers), when the
+    /// intrinsics are known and the point is in front of the camera.
+    pub pixel: Option<[f64; 2]>,
+}
+
+impl TableFrame {
+    /// Table point `q` mapped to the camera frame and, through `k`, to the image.
+    pub fn map_back(&self, q: Vec2, k: Option<&Intrinsics>) -> MappedPoint {
+        let p = self.to_camera(q);
+        MappedPoint {
+            table: [q.x, q.y],
+            camera: p.into(),
+            pixel: k.and_then(|k| k.project(&p)),
+        }
+    }
+}
+
 /// The raster of a footprint: cell `(col, row)` (row 0 at the top) covers table coordinates
 /// `[u0 + col·r, u0 + (col+1)·r] × [v0 + (H−1−row)·r, v0 + (H−row)·r]`.
 #[derive(Clone, Debug, PartialEq)]

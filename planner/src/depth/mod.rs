@@ -20,7 +20,7 @@ pub mod plane;
 pub mod raster;
 pub mod segment;
 
-pub use footprint::{Footprint, FootprintRaster, TableFrame};
+pub use footprint::{Footprint, FootprintRaster, MappedPoint, TableFrame};
 pub use params::{DepthParamsError, FootprintParams, ParamProblem, SegmentParams};
 pub use plane::{Plane, PlaneFit};
 pub use segment::{DepthObject, Segmentation};
@@ -28,6 +28,7 @@ pub use segment::{DepthObject, Segmentation};
 use crate::input::frame::{DepthFrame, Intrinsics};
 use crate::input::mask::{shape_from_mask, Mask, MaskParams};
 use crate::input::{InputError, Shape};
+use crate::kernel::Vec2;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -184,6 +185,28 @@ impl DepthScene {
             ..MaskParams::default()
         };
         shape_from_mask(&self.source, &self.object_name(id), &m, &mp)
+    }
+
+    /// A point of a pixel-mode outline (`px`, y up, pixel corners at integers, as the mask
+    /// tracer writes them) mapped to the image pixel and, through the intrinsics, along its ray
+    /// onto the plane. `None` without intrinsics or when the ray misses the plane.
+    pub fn map_pixel_point(&self, q: Vec2) -> Option<MappedPoint> {
+        let k = self.intrinsics?;
+        let (col, row) = (q.x - 0.5, self.segmentation.height as f64 - q.y - 0.5);
+        let ray = k.back_project(col, row, 1.0);
+        let plane = &self.plane.plane;
+        let along = plane.n().dot(&ray);
+        let t = -plane.offset / along;
+        if !(t.is_finite() && t > 0.0) {
+            return None;
+        }
+        let p = ray * t;
+        let table = TableFrame::of_plane(plane).to_table(&p);
+        Some(MappedPoint {
+            table: [table.x, table.y],
+            camera: p.into(),
+            pixel: Some([col, row]),
+        })
     }
 
     fn object_name(&self, id: usize) -> String {

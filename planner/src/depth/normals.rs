@@ -20,6 +20,13 @@ impl NormalField {
     }
 }
 
+impl From<Vec<Option<Vec3>>> for NormalField {
+    /// A field from given normals, pixel by pixel.
+    fn from(normals: Vec<Option<Vec3>>) -> Self {
+        Self { normals }
+    }
+}
+
 /// Normals of the pixels where `wanted` is set; `jump(z)` is the largest depth step between
 /// neighbouring pixels of one surface at depth `z`, and `half` the half window `s`.
 pub fn normals(

@@ -297,3 +297,80 @@ fn renumber_by_distance(objects: &mut Vec<DepthObject>) -> Vec<u32> {
     *objects = sorted;
     order
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::depth::plane::fit_plane;
+    use crate::input::frame::Intrinsics;
+    use std::path::Path;
+
+    /// Overhead, 120×90 px, f = 300, floor at 1 m: box A (20×20 px, 8 cm tall) inside, box B
+    /// (15×20 px, 10 cm tall) on the left edge, a 2×2 px bump (dropped: < 50 px). B is nearer
+    /// (range ≈ 0.914 m vs 0.92 m) and gets id 0 but is cut by the border.
+    #[test]
+    fn objects_are_found_flagged_and_numbered_by_distance() {
+        let k = Intrinsics {
+            fx: 300.0,
+            fy: 300.0,
+            cx: 59.5,
+            cy: 44.5,
+        };
+        let (w, h) = (120, 90);
+        let depth: Vec<Option<f64>> = (0..w * h)
+            .map(|i| {
+                let (c, r) = (i % w, i / w);
+                Some(match (c, r) {
+                    (50..70, 30..50) => 0.92,
+                    (0..15, 40..60) => 0.90,
+                    (100..102, 10..12) => 0.95,
+                    _ => 1.0,
+                })
+            })
+            .collect();
+        let f = DepthFrame::from_depth(Path::new("s"), w, h, &depth, k).unwrap();
+        let p = SegmentParams::default();
+        let plane = fit_plane(&f, &p).unwrap().plane;
+        let s = segment(&f, &plane, 1.0 / 300.0, &p);
+        assert_eq!(s.objects.len(), 2, "{:?}", s.objects);
+        let (b, a) = (&s.objects[0], &s.objects[1]);
+        assert!(b.border && !a.border);
+        assert_eq!((a.pixels, a.bbox), (400, [50, 30, 69, 49]));
+        assert_eq!((b.pixels, b.bbox), (300, [0, 40, 14, 59]));
+        assert!((a.height_m - 0.08).abs() < 1e-9 && (b.height_m - 0.10).abs() < 1e-9);
+        assert_eq!(s.object_at(60, 40), Some(1));
+        assert_eq!(s.object_at(101, 11), None);
+        assert_eq!(s.mask(1).pixels.iter().filter(|&&m| m).count(), 400);
+    }
+
+    /// A box's convex edge never cuts; a V-groove (two faces folding towards the camera) at
+    /// 90° cuts when the limit is below 90°, and not when it is above.
+    #[test]
+    fn only_concave_creases_cut() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        // Camera looks along +z; normals face it (−z). Neighbours p (left) and q (right).
+        let (p, q) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.01, 0.0, 1.0));
+        let roof = NormalField::from(vec![
+            Some(Vec3::new(-s, 0.0, -s)),
+            Some(Vec3::new(s, 0.0, -s)),
+        ]);
+        let groove = NormalField::from(vec![
+            Some(Vec3::new(s, 0.0, -s)),
+            Some(Vec3::new(-s, 0.0, -s)),
+        ]);
+        let cos60 = 60f64.to_radians().cos();
+        assert!(!concave_crease(&roof, 0, 1, &p, &q, cos60), "a convex edge");
+        assert!(
+            concave_crease(&groove, 0, 1, &p, &q, cos60),
+            "a concave 90° fold"
+        );
+        assert!(!concave_crease(
+            &groove,
+            0,
+            1,
+            &p,
+            &q,
+            100f64.to_radians().cos()
+        ));
+    }
+}
