@@ -467,6 +467,21 @@ fn check_synthetic(cam: &Camera, label: &str) -> usize {
             .unwrap()
             .plan()
             .is_some());
+        let back = fp.frame.map_back(centroid, Some(&cam.k));
+        assert_eq!(back.pixel, Some(px));
+
+        // Pixel mode: the outline's points map to their pixel and along its ray onto the plane.
+        let outline = scene.pixel_shape(id).unwrap().outer_polygon(0);
+        let m = scene.map_pixel_point(outline[0]).unwrap();
+        let [col, row] = m.pixel.unwrap();
+        assert_eq!(
+            [col, row],
+            [outline[0].x - 0.5, cam.h as f64 - outline[0].y - 0.5]
+        );
+        let on_plane = V3::from(m.camera);
+        assert!(scene.plane.plane.height(&on_plane).abs() < 1e-9);
+        let seen = cam.k.project(&on_plane).unwrap();
+        assert!((seen[0] - col).abs() < 1e-9 && (seen[1] - row).abs() < 1e-9);
     }
     target_truth
 }
