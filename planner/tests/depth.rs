@@ -72,8 +72,8 @@ fn kinect_frames_give_a_plane_a_target_and_a_plan() {
         let fit = &t.scene.plane;
         let n = fit.plane.normal;
         println!(
-            "{name}: plane n = ({:.4}, {:.4}, {:.4}), offset {:.4} m, {} / {} inliers, rms {:.1} mm",
-            n[0], n[1], n[2], fit.plane.offset, fit.inliers, fit.valid, fit.rms_m * 1e3
+            "{name}: plane n = ({:.4}, {:.4}, {:.4}), offset {:.4} m, {} / {} inliers, rms {:.1} mm, noise ×{:.2}",
+            n[0], n[1], n[2], fit.plane.offset, fit.inliers, fit.valid, fit.rms_m * 1e3, fit.noise_scale
         );
         for o in t.scene.objects() {
             println!(
@@ -318,9 +318,15 @@ impl Camera {
     }
 }
 
-/// Renders a depth frame: per pixel the depth in mm (noisy, quantised, with dropouts) and the
+/// Renders a depth frame: per pixel the depth in mm (Gaussian noise of `noise_factor` times the
+/// default model's σ(z), quantised, 3 % dropouts) and the
 /// index of the solid seen (`None`: table or nothing).
-fn render(cam: &Camera, solids: &[Solid], seed: u64) -> (DepthFrame, Vec<Option<usize>>) {
+fn render(
+    cam: &Camera,
+    solids: &[Solid],
+    noise_factor: f64,
+    seed: u64,
+) -> (DepthFrame, Vec<Option<usize>>) {
     let mut rng = Rng::new(seed);
     let noise = SegmentParams::default();
     let mut depth = Vec::with_capacity(cam.w * cam.h);
@@ -341,7 +347,7 @@ fn render(cam: &Camera, solids: &[Solid], seed: u64) -> (DepthFrame, Vec<Option<
         let dropout = rng.chance(0.03);
         let (z, obj) = match best {
             Some((t, o)) if !dropout => {
-                let z = t + 0.5 * noise.sigma(t) * rng.normal();
+                let z = t + noise_factor * noise.sigma(t) * rng.normal();
                 (Some((z * 1000.0).round() / 1000.0), o)
             }
             Some((_, o)) => (None, o),
@@ -407,9 +413,9 @@ fn scene() -> [Solid; 2] {
 /// footprint area within 10 % of the truth, the box's sides within 1 cm, the cylinder's
 /// extent within 1 cm of its diameter, and its centroid mapped back through the table frame
 /// within 1 cm of the truth in the camera frame. Returns the truth index of the target.
-fn check_synthetic(cam: &Camera, label: &str) -> usize {
+fn check_synthetic(cam: &Camera, noise_factor: f64, label: &str) -> usize {
     let solids = scene();
-    let (frame, who) = render(cam, &solids, 7);
+    let (frame, who) = render(cam, &solids, noise_factor, 7);
     let t = target_shape(&frame, &DepthParams::default()).unwrap();
     let scene = &t.scene;
     let truth_mask = |k: usize| Mask {
@@ -503,7 +509,7 @@ fn synthetic_overhead_frame() {
         V3::new(0.0, 0.0, 0.9),
         V3::new(0.0, 0.001, 0.0),
     );
-    assert_eq!(check_synthetic(&cam, "overhead"), 1);
+    assert_eq!(check_synthetic(&cam, 0.5, "overhead"), 1);
 }
 
 /// Oblique, a Kinect-like 640×480 camera 0.55 m up and 0.55 m back, looking down at 45°: the
@@ -517,7 +523,35 @@ fn synthetic_oblique_frame() {
         V3::new(0.0, -0.55, 0.55),
         V3::zeros(),
     );
-    assert_eq!(check_synthetic(&cam, "oblique"), 0);
+    assert_eq!(check_synthetic(&cam, 0.5, "oblique"), 0);
+}
+
+/// The overhead scene seen by a sensor three times noisier than the default noise model
+/// (σ ≈ 6.6 mm at 0.9 m): the plane measures the noise (scale ≈ 3) and widens its thresholds,
+/// so the table's noise does not grow into objects and the same checks pass.
+#[test]
+fn synthetic_overhead_frame_from_a_noisier_sensor() {
+    let k = Intrinsics {
+        fx: 300.0,
+        fy: 300.0,
+        cx: 211.5,
+        cy: 119.5,
+    };
+    let cam = Camera::looking(
+        k,
+        424,
+        240,
+        V3::new(0.0, 0.0, 0.9),
+        V3::new(0.0, 0.001, 0.0),
+    );
+    let (frame, _) = render(&cam, &scene(), 3.0, 7);
+    let fit = analyse(&frame, &SegmentParams::default()).unwrap().plane;
+    assert!(
+        (fit.noise_scale - 3.0).abs() < 0.3,
+        "noise scale {}",
+        fit.noise_scale
+    );
+    assert_eq!(check_synthetic(&cam, 3.0, "overhead, noisy"), 1);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -611,7 +645,7 @@ fn no_plane_and_no_object_are_typed_errors() {
     assert!(e.starts_with("noise.png: no support plane"), "{e}");
 
     let cam = Camera::looking(k, 640, 480, V3::new(0.0, -0.5, 0.6), V3::zeros());
-    let (bare, _) = render(&cam, &[], 1);
+    let (bare, _) = render(&cam, &[], 0.5, 1);
     let e = target_shape(&bare, &DepthParams::default())
         .unwrap_err()
         .to_string();

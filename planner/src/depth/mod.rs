@@ -85,7 +85,8 @@ pub fn analyse(frame: &DepthFrame, params: &SegmentParams) -> Result<DepthScene,
     }
     let pixel_angle = pixel_angle(frame)?;
     let plane = plane::fit_plane(frame, params)?;
-    let segmentation = segment::segment(frame, &plane.plane, pixel_angle, params);
+    let scaled = params.with_noise_scale(plane.noise_scale);
+    let segmentation = segment::segment(frame, &plane.plane, pixel_angle, &scaled);
     Ok(DepthScene {
         source: frame.source().to_path_buf(),
         intrinsics: frame.intrinsics(),

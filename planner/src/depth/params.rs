@@ -29,6 +29,13 @@ pub struct SegmentParams {
     /// A pixel is on the plane when `|height| < plane_inlier_sigmas · σ(z)`. Default 3 (99.7 %
     /// of a Gaussian surface's noise).
     pub plane_inlier_sigmas: f64,
+    /// Measure the noise on the plane and widen every σ-based threshold when the sensor is
+    /// noisier than the model (default `true`: the same defaults then serve a quieter or a
+    /// noisier sensor, and a slightly curved support).
+    pub adapt_noise: bool,
+    /// Pixels within this many σ(z) of the plane measure the noise (default 10: wide enough
+    /// for a sensor several times noisier than the model, far below object heights).
+    pub noise_probe_sigmas: f64,
     /// Least-squares refits on the inliers after RANSAC. Default 2 (the inlier set settles).
     pub refit_iterations: usize,
     /// The refits use every `refit_stride`-th row and column. Default 2: a quarter of a VGA
@@ -83,6 +90,8 @@ impl Default for SegmentParams {
             ransac_iterations: 200,
             ransac_samples: 4000,
             plane_inlier_sigmas: 3.0,
+            adapt_noise: true,
+            noise_probe_sigmas: 10.0,
             refit_iterations: 2,
             refit_stride: 2,
             min_plane_fraction: 0.1,
@@ -170,6 +179,15 @@ impl Checker {
 }
 
 impl SegmentParams {
+    /// These parameters with the noise model scaled by `k` (the measured noise scale).
+    pub fn with_noise_scale(&self, k: f64) -> Self {
+        Self {
+            noise_floor_m: self.noise_floor_m * k,
+            noise_quadratic_per_m: self.noise_quadratic_per_m * k,
+            ..self.clone()
+        }
+    }
+
     /// The depth noise `σ(z) = σ₀ + σ₂·z²`, metres, at depth `z` metres.
     #[inline]
     pub fn sigma(&self, z: f64) -> f64 {
@@ -211,6 +229,8 @@ impl SegmentParams {
         c.check("segment.plane_inlier_sigmas", v, v > 0.0, "> 0");
         let v = s.refit_iterations as f64;
         c.check("segment.refit_iterations", v, v <= 100.0, "0..=100");
+        let v = s.noise_probe_sigmas;
+        c.check("segment.noise_probe_sigmas", v, v > 0.0, "> 0");
         let v = s.refit_stride as f64;
         c.check(
             "segment.refit_stride",

@@ -7,6 +7,9 @@
 //! 3. `refit_iterations` times: the inliers among the valid pixels of every `refit_stride`-th
 //!    row and column, and the total least squares plane through them (centroid and the
 //!    covariance's smallest eigenvector); the final inlier count and RMS use every pixel.
+//!    After the first refit the noise is measured on the plane (MAD of the sampled pixels'
+//!    heights in units of `σ(z)`); when it exceeds the model (`adapt_noise`), every σ-based
+//!    band from then on, and the segmentation's, is widened by that factor.
 //! 4. Orient the normal towards the camera: `height(p) = n·p + offset`, `offset > 0` being the
 //!    camera's height above the plane.
 
@@ -71,6 +74,9 @@ pub struct PlaneFit {
     pub valid: usize,
     /// RMS height of the inliers above the plane, metres.
     pub rms_m: f64,
+    /// The measured noise in units of the model's `σ(z)` (≥ 1; every σ-based threshold of the
+    /// segmentation is multiplied by it).
+    pub noise_scale: f64,
 }
 
 /// Fits the support plane of `frame` (step 1 of DESIGN §8).
@@ -115,20 +121,44 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
     };
     debug_assert!(score > 0);
     let strided: Vec<Vec3> = strided_points(frame, params.refit_stride);
-    for _ in 0..params.refit_iterations {
-        match refit(&strided, &plane, &band) {
-            Some(p) => plane = p,
-            None => break,
+    let mut noise_scale = 1.0;
+    for k in 0..params.refit_iterations.max(1) {
+        let scaled = |p: &Vec3| noise_scale * band(p);
+        if k < params.refit_iterations {
+            match refit(&strided, &plane, &scaled) {
+                Some(p) => plane = p,
+                None => break,
+            }
+        }
+        if k == 0 && params.adapt_noise {
+            noise_scale = measured_noise_scale(&sample, &plane, params);
         }
     }
-    let (inliers, rms_m) = inlier_stats(points, &plane, &band);
+    let (inliers, rms_m) = inlier_stats(points, &plane, &|p: &Vec3| noise_scale * band(p));
     Ok(PlaneFit {
         plane,
         inliers,
         valid: valid.len(),
         rms_m,
+        noise_scale,
     })
 }
+
+/// Step 3's noise check: `max(1, 1.4826 · median |height|/σ(z))` over the sampled pixels within
+/// `noise_probe_sigmas · σ(z)` of the plane (the MAD estimate of the true noise in units of the
+/// model's σ; objects lie far outside the probe band).
+fn measured_noise_scale(sample: &[(Vec3, f64)], plane: &Plane, params: &SegmentParams) -> f64 {
+    let mut r: Vec<f64> = sample
+        .iter()
+        .map(|(p, _)| plane.height(p).abs() / params.sigma(p.z))
+        .filter(|r| *r < params.noise_probe_sigmas)
+        .collect();
+    let mad = super::segment::quantile(&mut r, 0.5);
+    (MAD_TO_SIGMA * mad).max(1.0)
+}
+
+/// `σ = 1.4826 · MAD` for Gaussian noise.
+const MAD_TO_SIGMA: f64 = 1.4826;
 
 /// The plane through three points, or `None` when they are (nearly) collinear.
 fn plane_through(a: &Vec3, b: &Vec3, c: &Vec3) -> Option<Plane> {
