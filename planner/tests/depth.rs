@@ -5,10 +5,10 @@
 //! known object is the target and its footprint matches the truth), and on bad input (typed
 //! errors naming the file).
 
-use caging_planner::depth::{analyse, target_shape, DepthParams, SegmentParams};
+use caging_planner::depth::{analyse, encode_mask_png, target_shape, DepthParams, SegmentParams};
 use caging_planner::hull::convex_hull;
 use caging_planner::input::mask::Mask;
-use caging_planner::input::{read_depth_frame, DepthFrame, InputError, Intrinsics};
+use caging_planner::input::{load_shape, read_depth_frame, DepthFrame, InputError, Intrinsics};
 use caging_planner::plan::{plan, PlanParams};
 use caging_planner::rng::Rng;
 use caging_planner::tau::TauRule;
@@ -172,6 +172,35 @@ fn seeded_runs_are_bit_identical() {
     let dn = (V3::from(pa.normal) - V3::from(c.scene.plane.plane.normal)).norm();
     assert!(dn < 1e-3, "another seed, another plane? Δn = {dn}");
     assert!(iou(&a.mask, &c.mask) > 0.99);
+}
+
+/// The JSON summary names the plane, every object and the target; the mask PNG written for
+/// `--mask-out` reads back as a mask of the target's area.
+#[test]
+fn the_summary_serialises_and_the_mask_png_reads_back() {
+    let frame = kinect(FRAMES[1], true);
+    let t = target_shape(&frame, &DepthParams::default()).unwrap();
+    let json = serde_json::to_value(t.scene.summary(Some(t.target))).unwrap();
+    assert_eq!(json["target"], t.target);
+    assert_eq!(json["default_target"], t.target);
+    assert_eq!(
+        json["plane"]["plane"]["normal"].as_array().unwrap().len(),
+        3
+    );
+    let objects = json["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), t.scene.objects().len());
+    for key in ["id", "pixels", "bbox", "border", "distance_m", "height_m"] {
+        assert!(objects[0].get(key).is_some(), "{key}");
+    }
+    let png = encode_mask_png(&t.mask).unwrap();
+    let path = temp("mask.png", &png);
+    let shape = load_shape(&path).unwrap();
+    let pixels = t.mask.pixels.iter().filter(|&&m| m).count() as f64;
+    assert!(
+        (shape.area() - pixels).abs() < 0.02 * pixels,
+        "{} vs {pixels}",
+        shape.area()
+    );
 }
 
 /// `object: Some(K)` plans another object; an id past the list is a typed error.

@@ -255,6 +255,25 @@ pub struct DepthSummary {
     pub target: Option<usize>,
 }
 
+/// A mask as an 8-bit greyscale PNG of its size (255 = object, 0 = not): what `--mask-out`
+/// writes, readable back by [`crate::input::load_shape`].
+pub fn encode_mask_png(mask: &Mask) -> Result<Vec<u8>, image::ImageError> {
+    let pixels = mask
+        .pixels
+        .iter()
+        .map(|&m| if m { 255 } else { 0 })
+        .collect();
+    let (w, h) = (mask.width as u32, mask.height as u32);
+    let img = image::GrayImage::from_raw(w, h, pixels).ok_or_else(|| {
+        image::ImageError::Parameter(image::error::ParameterError::from_kind(
+            image::error::ParameterErrorKind::DimensionMismatch,
+        ))
+    })?;
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)?;
+    Ok(out.into_inner())
+}
+
 /// The target of a frame, ready to plan.
 #[derive(Clone, Debug)]
 pub struct DepthTarget {
