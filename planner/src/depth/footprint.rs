@@ -143,7 +143,9 @@ pub fn footprint(
     for (p, _) in frame.points().iter().zip(&mask.pixels).filter(|(_, &m)| m) {
         if let Some(p) = p {
             uv.push(tf.to_table(p));
-            let cos = (n.dot(p) / p.norm()).abs().max(0.1);
+            let cos = (n.dot(p) / p.norm())
+                .abs()
+                .max(1.0 / params.max_spacing_stretch);
             spacing.push(p.z * pixel_angle / cos);
         }
     }

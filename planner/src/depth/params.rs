@@ -119,6 +119,10 @@ pub struct FootprintParams {
     /// Extra closing radius, in cells, on top of half the projected pixel spacing that joins
     /// neighbouring points. Default 1 (rounding of the projected positions).
     pub extra_closing_cells: usize,
+    /// Largest stretch of a pixel's projected spacing on the plane, `1/cos` of the angle
+    /// between its ray and the normal (default 10, i.e. rays up to ~84° from the normal): a
+    /// ray grazing the plane would otherwise ask for an unbounded closing.
+    pub max_spacing_stretch: f64,
     /// Douglas–Peucker tolerance of the traced outline, in cells. Default 1: removes the
     /// raster's staircase, keeps real corners.
     pub simplify_cells: f64,
@@ -131,6 +135,7 @@ impl Default for FootprintParams {
         Self {
             resolution_m: 0.002,
             extra_closing_cells: 1,
+            max_spacing_stretch: 10.0,
             simplify_cells: 1.0,
             max_cells: 4096,
         }
@@ -308,6 +313,8 @@ impl FootprintParams {
         );
         let v = self.extra_closing_cells as f64;
         c.check("footprint.extra_closing_cells", v, v <= 64.0, "0..=64");
+        let v = self.max_spacing_stretch;
+        c.check("footprint.max_spacing_stretch", v, v >= 1.0, "≥ 1");
         let v = self.simplify_cells;
         c.check("footprint.simplify_cells", v, v >= 0.0, "≥ 0");
         let v = self.max_cells as f64;
