@@ -5,8 +5,9 @@
 //!    `max(min_object_height_m, object_height_sigmas · σ(z))`.
 //! 2. Each candidate gets a normal from central differences ([`super::normals`]).
 //! 3. Candidates are joined over 4 or 8 neighbours while depth is continuous (`|Δz|` within
-//!    the slope allowed by `max_incidence_deg` plus `jump_sigmas · σ(z)`) and the surface does
-//!    not fold through a concave crease sharper than `max_concave_angle_deg`.
+//!    the mean of the two pixels' limits `z·tan(max_incidence_deg)/f + jump_sigmas · σ(z)`,
+//!    times the pixel distance) and the surface does not fold through a concave crease
+//!    sharper than `max_concave_angle_deg`.
 //! 4. Regions smaller than `min_object_pixels` or `min_object_area_m2` are dropped; a region
 //!    touching the image edge (or the sensor's dead band joined to it) is flagged `border`.
 //! 5. Objects are numbered by distance (`id 0` nearest): the median range `|p|` of their points.
@@ -89,12 +90,21 @@ pub fn segment(
     let jump = |z: f64| z * slope + params.jump_sigmas * params.sigma(z);
     let field = normals(frame, &candidate, &jump, params.normal_half_window_px);
     let cos_max = params.max_concave_angle_deg.to_radians().cos();
-    let joined = |a: usize, b: usize, steps: f64| match (pts[a], pts[b]) {
-        (Some(p), Some(q)) => {
-            (p.z - q.z).abs() <= steps * jump(0.5 * (p.z + q.z))
-                && !concave_crease(&field, a, b, &p, &q, cos_max)
-        }
-        _ => false,
+    // Per candidate pixel: depth and its jump limit (NaN elsewhere, which joins nothing).
+    let (zs, limits): (Vec<f64>, Vec<f64>) = pts
+        .iter()
+        .zip(&candidate)
+        .map(|(p, &c)| match p {
+            Some(p) if c => (p.z, jump(p.z)),
+            _ => (f64::NAN, f64::NAN),
+        })
+        .unzip();
+    let joined = |a: usize, b: usize, steps: f64| {
+        (zs[a] - zs[b]).abs() <= steps * 0.5 * (limits[a] + limits[b])
+            && match (pts[a], pts[b]) {
+                (Some(p), Some(q)) => !concave_crease(&field, a, b, &p, &q, cos_max),
+                _ => false,
+            }
     };
     let (mut labels, regions) = grow(w, h, &candidate, params.eight_connected, joined);
     let band = (params.border_band_fraction * w.min(h) as f64).round() as usize;
@@ -195,12 +205,16 @@ fn dead_border(frame: &DepthFrame, band: usize) -> Vec<bool> {
     let pts = frame.points();
     let near_edge = |c: usize, r: usize| c.min(r).min(w - 1 - c).min(h - 1 - r) < band;
     let mut out = vec![false; w * h];
-    let mut stack: Vec<usize> = (0..w * h)
-        .filter(|&i| {
-            let (c, r) = (i % w, i / w);
-            (c == 0 || r == 0 || c == w - 1 || r == h - 1) && pts[i].is_none() && band > 0
-        })
-        .collect();
+    let edge = (0..w)
+        .flat_map(|c| [c, (h - 1) * w + c])
+        .chain((0..h).flat_map(|r| [r * w, r * w + w - 1]));
+    let mut stack: Vec<usize> = if band == 0 {
+        Vec::new()
+    } else {
+        edge.filter(|&i| pts[i].is_none()).collect()
+    };
+    stack.sort_unstable();
+    stack.dedup();
     for &i in &stack {
         out[i] = true;
     }
