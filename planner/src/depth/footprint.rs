@@ -181,11 +181,13 @@ fn rasterise(uv: &[Vec2], r: f64, closing: usize, max_cells: usize) -> Option<Fo
         hi = hi.sup(q);
     }
     let pad = closing + 2;
-    let cells = |d: f64| (d / r).floor() as usize + 1 + 2 * pad;
-    let (w, h) = (cells(hi.x - lo.x), cells(hi.y - lo.y));
-    if w > max_cells || h > max_cells {
+    // Sizes in f64 first: far-flung points must fail the limit, not overflow a cast.
+    let cells = |d: f64| (d / r).floor() + (1 + 2 * pad) as f64;
+    let (wf, hf) = (cells(hi.x - lo.x), cells(hi.y - lo.y));
+    if !(wf <= max_cells as f64 && hf <= max_cells as f64) {
         return None;
     }
+    let (w, h) = (wf as usize, hf as usize);
     let origin = lo - Vec2::repeat(pad as f64 * r);
     let mut pixels = vec![false; w * h];
     for q in uv {
@@ -241,6 +243,31 @@ fn trace(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Points a million kilometres apart ask for a raster beyond `max_cells`: an error, not
+    /// an overflow.
+    #[test]
+    fn a_huge_footprint_is_refused() {
+        let pts = [0.0, 1e9, 2e9, 3e9]
+            .map(|x| Some(Vec3::new(x, 0.0, 1.0)))
+            .to_vec();
+        let f = DepthFrame::new(std::path::Path::new("far.pcd"), 2, 2, pts, None, None).unwrap();
+        let plane = Plane {
+            normal: [0.0, 0.0, -1.0],
+            offset: 2.0,
+        };
+        let mask = Mask {
+            width: 2,
+            height: 2,
+            pixels: vec![true; 4],
+        };
+        let e = footprint(&f, &plane, &mask, 1e-3, "far", &FootprintParams::default());
+        let e = e.unwrap_err().to_string();
+        assert!(
+            e.starts_with("far.pcd: no object: the footprint exceeds 4096 cells"),
+            "{e}"
+        );
+    }
 
     /// An overhead camera 1 m above the floor (`n = (0, 0, −1)`): the table frame is the
     /// camera's x and −y axes (image right, image up), origin right below the camera.

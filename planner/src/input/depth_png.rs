@@ -11,8 +11,9 @@ use super::InputError;
 use image::{DynamicImage, ImageFormat};
 use std::path::Path;
 
-/// Largest accepted image, in pixels (the mask limit: 64 M).
-pub const MAX_PIXELS: u64 = 64 * 1024 * 1024;
+/// Largest accepted image, in pixels: 16 M (4096 × 4096, beyond any depth camera; a frame
+/// costs ~50 bytes a pixel in memory).
+pub const MAX_PIXELS: u64 = 16 * 1024 * 1024;
 
 /// Millimetres per metre.
 const MM_PER_M: f64 = 1000.0;

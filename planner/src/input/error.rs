@@ -146,7 +146,9 @@ pub enum InputError {
         message: String,
     },
     /// A depth image is not a single-channel 16-bit image.
-    #[error("{path}: wrong pixel format {found}: a depth image must be 16-bit greyscale (millimetres)")]
+    #[error(
+        "{path}: wrong pixel format {found}: a depth image must be 16-bit greyscale (millimetres)"
+    )]
     BitDepth {
         /// The file.
         path: PathBuf,

@@ -23,8 +23,9 @@ use std::path::Path;
 mod header;
 pub use header::{DataKind, PcdField, PcdHeader};
 
-/// Largest accepted cloud, in points (the same limit as masks: 64 M).
-pub const MAX_POINTS: usize = 64 * 1024 * 1024;
+/// Largest accepted cloud, in points: 16 M (4096 × 4096, beyond any depth camera; a frame
+/// costs ~50 bytes a point in memory).
+pub const MAX_POINTS: usize = 16 * 1024 * 1024;
 
 /// Minimum valid points and largest RMS reprojection error (pixels) for the organised points
 /// to count as a pinhole camera's (sub-pixel: PCL's grabbers back-project exactly).
