@@ -53,7 +53,10 @@ struct Header {
 
 impl Header {
     fn of(path: &Path, obj: &serde_json::Map<String, Value>) -> Self {
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("shape");
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("shape");
         let text = |key: &str, default: &str| {
             obj.get(key)
                 .and_then(Value::as_str)
@@ -72,7 +75,9 @@ fn parse_circle(path: &Path, h: &Header, circle: &Value) -> Result<Shape, InputE
     let center = circle
         .get("center")
         .ok_or_else(|| format_error(path, "`circle` needs a `center`".into()))
-        .and_then(|c| point(c).map_err(|m| format_error(path, format!("circle centre: {m}"))))?;
+        .and_then(|c| {
+            point(c).map_err(|m| format_error(path, format!("circle centre: {m}")))
+        })?;
     let radius = circle
         .get("radius")
         .and_then(Value::as_f64)
@@ -219,9 +224,7 @@ mod tests {
         assert_eq!(s.name(), "sq");
         assert!(s.area() > 0.0);
         let c = parse_shape_json(p, r#"{"circle":{"center":[1,2],"radius":3}}"#).unwrap();
-        assert!(
-            matches!(c.outline(), crate::input::Outline::Circle { radius, .. } if *radius == 3.0)
-        );
+        assert!(matches!(c.outline(), crate::input::Outline::Circle { radius, .. } if *radius == 3.0));
         let d = parse_shape_json(
             p,
             r#"{"points":[{"x":0,"y":0},{"x":1,"y":0},{"x":0,"y":1}]}"#,

@@ -13,9 +13,9 @@ pub mod mask;
 pub mod pcd;
 mod validate;
 
-pub use crate::units::Units;
 pub use error::{InputError, Problem};
 pub use frame::{read_depth_frame, DepthFrame, Intrinsics};
+pub use crate::units::Units;
 pub use validate::validate_ring;
 
 use crate::kernel::Vec2;
