@@ -220,7 +220,17 @@ fn another_object_can_be_chosen_by_id() {
     };
     let t = target_shape(&frame, &p).unwrap();
     assert_eq!(t.target, other.id);
-    assert_eq!(t.mask.pixels.iter().filter(|&&m| m).count(), other.pixels);
+    assert!(t.mask.pixels.iter().filter(|&&m| m).count() >= other.pixels);
+    assert_eq!(
+        t.scene
+            .segmentation
+            .mask(other.id)
+            .pixels
+            .iter()
+            .filter(|&&m| m)
+            .count(),
+        other.pixels
+    );
     let p = DepthParams {
         object: Some(99),
         ..DepthParams::default()

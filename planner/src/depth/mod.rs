@@ -70,6 +70,8 @@ pub struct DepthScene {
     pub plane: PlaneFit,
     /// Labels and objects.
     pub segmentation: Segmentation,
+    /// Per pixel: no depth reading.
+    pub unread: Vec<bool>,
 }
 
 /// Segments `frame` (steps 1–2).
@@ -93,6 +95,7 @@ pub fn analyse(frame: &DepthFrame, params: &SegmentParams) -> Result<DepthScene,
         pixel_angle,
         plane,
         segmentation,
+        unread: frame.points().iter().map(Option::is_none).collect(),
     })
 }
 
@@ -154,9 +157,12 @@ impl DepthScene {
         }
     }
 
-    /// The pixels of object `id` at the frame's size (what `--mask-out` writes).
+    /// The pixels of object `id` at the frame's size, with its holes of unread pixels (sensor
+    /// dropouts inside the object) filled: what `--mask-out` writes.
     pub fn mask(&self, id: usize) -> Mask {
-        self.segmentation.mask(id)
+        let mut m = self.segmentation.mask(id);
+        raster::fill_unread_holes(&mut m, &self.unread);
+        m
     }
 
     /// The footprint of object `id` (step 4).
