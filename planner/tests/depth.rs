@@ -141,6 +141,7 @@ fn pcd_and_png_of_a_frame_give_the_same_target_mask() {
         let a = target_shape(&kinect(name, true), &DepthParams::default()).unwrap();
         let b = target_shape(&kinect(name, false), &DepthParams::default()).unwrap();
         let i = iou(&a.mask, &b.mask);
+        println!("{name}: target mask IoU (.pcd vs PNG) {i:.4}");
         assert!(i >= 0.95, "{name}: IoU {i}");
     }
 }

@@ -12,6 +12,19 @@
 //!    the paper's Table 1 and its τ preset in px².
 //!
 //! [`target_shape`] runs all of it; [`DepthSummary`] is its serialisable report.
+//!
+//! Choices where DESIGN §8 is silent:
+//! - thresholds are multiples of a depth-noise model `σ(z)` ([`SegmentParams`]), widened by the
+//!   noise measured on the plane when the sensor is noisier than the model;
+//! - "nearest" is the smallest median range `|p|` of an object's points; ids follow it;
+//! - a region is cut by the border when it touches the image edge or an unread area joined to
+//!   it within a band (a sensor's dead margin);
+//! - the footprint is what the camera saw, projected: from an oblique view only the visible
+//!   side of an object projects (a box's or cylinder's top covers its whole footprint, a bottle
+//!   seen from the side gives its front half); the raster puts it outward by about half a cell
+//!   (1 mm at the default 2 mm) per side;
+//! - the target mask fills the object's holes of unread pixels (dropouts), not holes through
+//!   which the support is seen.
 
 pub mod footprint;
 pub mod normals;
