@@ -594,6 +594,57 @@ fn synthetic_overhead_frame_from_a_noisier_sensor() {
     assert_eq!(check_synthetic(&cam, 3.0, "overhead, noisy"), 1);
 }
 
+/// Two boxes touching face to face, 7 cm and 12 cm tall, seen obliquely: depth is continuous
+/// across the crease where the low box's top meets the tall box's face, and the smoothed
+/// normals blend the two faces there. With `crease_barrier` the concave 90° fold found between
+/// pixels a normal window apart separates them (each matches its truth, IoU > 0.8); without it
+/// (the default, which keeps containers whole) they are one object.
+#[test]
+fn touching_boxes_split_at_their_concave_crease_with_the_barrier() {
+    let solids = [
+        Solid::Box {
+            c: Vec2::new(0.0, -0.05),
+            half: Vec2::new(0.06, 0.05),
+            h: 0.07,
+            yaw: 0.0,
+        },
+        Solid::Box {
+            c: Vec2::new(0.0, 0.05),
+            half: Vec2::new(0.06, 0.05),
+            h: 0.12,
+            yaw: 0.0,
+        },
+    ];
+    let cam = Camera::looking(
+        Intrinsics::default(),
+        640,
+        480,
+        V3::new(0.05, -0.55, 0.55),
+        V3::zeros(),
+    );
+    let (frame, who) = render(&cam, &solids, 0.5, 11);
+    let barrier = SegmentParams {
+        crease_barrier: true,
+        ..SegmentParams::default()
+    };
+    let scene = analyse(&frame, &barrier).unwrap();
+    for k in 0..2 {
+        let truth = Mask {
+            width: cam.w,
+            height: cam.h,
+            pixels: who.iter().map(|&o| o == Some(k)).collect(),
+        };
+        let best = scene
+            .objects()
+            .iter()
+            .map(|o| iou(&scene.mask(o.id), &truth))
+            .fold(0.0, f64::max);
+        assert!(best > 0.8, "box {k}: best IoU {best}");
+    }
+    let one = analyse(&frame, &SegmentParams::default()).unwrap();
+    assert_eq!(one.objects().len(), 1);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Bad input.
 

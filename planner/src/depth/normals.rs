@@ -63,6 +63,60 @@ pub fn normals(
     NormalField { normals }
 }
 
+/// Whether the surface folds through a concave crease sharper than `acos(cos_max)` between
+/// neighbours `a` (at `p`) and `b` (at `q`): convex edges (normals diverging along `q − p`)
+/// never cut.
+pub fn concave_crease(
+    f: &NormalField,
+    a: usize,
+    b: usize,
+    p: &Vec3,
+    q: &Vec3,
+    cos_max: f64,
+) -> bool {
+    let (Some(na), Some(nb)) = (f.get(a), f.get(b)) else {
+        return false;
+    };
+    na.dot(&nb) < cos_max && (nb - na).dot(&(q - p)) < 0.0
+}
+
+/// Pixels on a concave crease: for one of the four directions, the pixels `s` steps before and
+/// after (depth-continuous with it within `s · limit(i)`, both with normals) fold concavely by
+/// more than `acos(cos_max)`. Their stencils lie on either face, so the crease is found where
+/// the pixel's own normal blends the faces; a band about `s` pixels wide results.
+pub fn crease_pixels(
+    frame: &DepthFrame,
+    f: &NormalField,
+    limit: &impl Fn(usize) -> f64,
+    s: usize,
+    cos_max: f64,
+) -> Vec<bool> {
+    let (w, h) = (frame.width() as i64, frame.height() as i64);
+    let at = |c: i64, r: i64| (c >= 0 && r >= 0 && c < w && r < h).then(|| (r * w + c) as usize);
+    let s = s as i64;
+    (0..frame.points().len())
+        .map(|i| {
+            let Some(p) = frame.points()[i].filter(|_| f.get(i).is_some()) else {
+                return false;
+            };
+            let (c, r) = (i as i64 % w, i as i64 / w);
+            [(1, 0), (0, 1), (1, 1), (1, -1)].iter().any(|&(dc, dr)| {
+                let (Some(a), Some(b)) = (at(c - dc * s, r - dr * s), at(c + dc * s, r + dr * s))
+                else {
+                    return false;
+                };
+                let near = |j: usize| {
+                    frame.points()[j].filter(|q| (q.z - p.z).abs() <= 1.5 * s as f64 * limit(i))
+                };
+                match (near(a), near(b)) {
+                    (Some(pa), Some(pb)) => concave_crease(f, a, b, &pa, &pb, cos_max),
+                    _ => false,
+                }
+            })
+        })
+        .collect()
+}
+
 fn back(x: usize, s: usize) -> Option<usize> {
     x.checked_sub(s)
 }
@@ -83,6 +137,37 @@ mod tests {
     use super::*;
     use crate::input::frame::Intrinsics;
     use std::path::Path;
+
+    /// A box's convex edge never cuts; a V-groove (two faces folding towards the camera) at
+    /// 90° cuts when the limit is below 90°, and not when it is above.
+    #[test]
+    fn only_concave_creases_cut() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        // Camera looks along +z; normals face it (−z). Neighbours p (left) and q (right).
+        let (p, q) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.01, 0.0, 1.0));
+        let roof = NormalField::from(vec![
+            Some(Vec3::new(-s, 0.0, -s)),
+            Some(Vec3::new(s, 0.0, -s)),
+        ]);
+        let groove = NormalField::from(vec![
+            Some(Vec3::new(s, 0.0, -s)),
+            Some(Vec3::new(-s, 0.0, -s)),
+        ]);
+        let cos60 = 60f64.to_radians().cos();
+        assert!(!concave_crease(&roof, 0, 1, &p, &q, cos60), "a convex edge");
+        assert!(
+            concave_crease(&groove, 0, 1, &p, &q, cos60),
+            "a concave 90° fold"
+        );
+        assert!(!concave_crease(
+            &groove,
+            0,
+            1,
+            &p,
+            &q,
+            100f64.to_radians().cos()
+        ));
+    }
 
     /// A plane `z = 1 + 0.5·x` (tilted about the y axis) has normal `(0.5, 0, −1)/|·|` facing
     /// the camera, at every pixel, interior or on the image edge.

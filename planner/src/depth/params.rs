@@ -65,6 +65,12 @@ pub struct SegmentParams {
     /// than this, in degrees, are different objects (convex edges, like a box's, never cut).
     /// Default 60° (two objects touching meet at a crease; noise on one surface stays below).
     pub max_concave_angle_deg: f64,
+    /// Make concave-crease pixels a barrier to growth (found between pixels a normal half
+    /// window apart, so a fold that the smoothed normals blend is still seen). Default `false`:
+    /// it separates objects touching at a fold (oblique views of boxes side by side), but it
+    /// also cuts a container's inner walls from its rim (a mug, a bowl seen from above), so it
+    /// is opt-in; the edge test above always applies.
+    pub crease_barrier: bool,
     /// Grow regions over 8 neighbours (`true`, default: diagonal pixels of one object stay
     /// together) or 4.
     pub eight_connected: bool,
@@ -101,6 +107,7 @@ impl Default for SegmentParams {
             jump_sigmas: 3.0,
             normal_half_window_px: 2,
             max_concave_angle_deg: 60.0,
+            crease_barrier: false,
             eight_connected: true,
             min_object_area_m2: 5e-4,
             min_object_pixels: 50,

@@ -7,12 +7,13 @@
 //! 3. Candidates are joined over 4 or 8 neighbours while depth is continuous (`|Δz|` within
 //!    the mean of the two pixels' limits `z·tan(max_incidence_deg)/f + jump_sigmas · σ(z)`,
 //!    times the pixel distance) and the surface does not fold through a concave crease
-//!    sharper than `max_concave_angle_deg`.
+//!    sharper than `max_concave_angle_deg` (judged between the pixels a normal half window
+//!    behind and beyond the edge, whose normals do not straddle it).
 //! 4. Regions smaller than `min_object_pixels` or `min_object_area_m2` are dropped; a region
 //!    touching the image edge (or the sensor's dead band joined to it) is flagged `border`.
 //! 5. Objects are numbered by distance (`id 0` nearest): the median range `|p|` of their points.
 
-use super::normals::{normals, NormalField};
+use super::normals::{concave_crease, crease_pixels, normals};
 use super::params::SegmentParams;
 use super::plane::Plane;
 use crate::input::frame::{DepthFrame, Vec3};
@@ -99,14 +100,41 @@ pub fn segment(
             _ => (f64::NAN, f64::NAN),
         })
         .unzip();
-    let joined = |a: usize, b: usize, steps: f64| {
-        (zs[a] - zs[b]).abs() <= steps * 0.5 * (limits[a] + limits[b])
-            && match (pts[a], pts[b]) {
-                (Some(p), Some(q)) => !concave_crease(&field, a, b, &p, &q, cos_max),
-                _ => false,
-            }
+    // The fold across edge a → b is judged between the farthest pixels up to `s` steps behind
+    // a and beyond b that have normals: their stencils (half window `s`) stay on their own side
+    // of a crease at a–b, where a's and b's own normals blend the two faces.
+    let s = params.normal_half_window_px as i64;
+    let reach = |from: usize, (dc, dr): (i64, i64)| {
+        let (c, r) = ((from % w) as i64, (from / w) as i64);
+        (1..=s)
+            .rev()
+            .map(|k| (c + dc * k, r + dr * k))
+            .filter(|&(c, r)| c >= 0 && r >= 0 && c < w as i64 && r < h as i64)
+            .map(|(c, r)| r as usize * w + c as usize)
+            .find(|&i| field.get(i).is_some())
+            .unwrap_or(from)
     };
-    let (mut labels, regions) = grow(w, h, &candidate, params.eight_connected, joined);
+    let joined = |a: usize, b: usize, (dc, dr): (i64, i64), steps: f64| {
+        if (zs[a] - zs[b]).abs() > steps * 0.5 * (limits[a] + limits[b]) {
+            return false;
+        }
+        let (a, b) = (reach(a, (-dc, -dr)), reach(b, (dc, dr)));
+        match (pts[a], pts[b]) {
+            (Some(p), Some(q)) => !concave_crease(&field, a, b, &p, &q, cos_max),
+            _ => false,
+        }
+    };
+    let grown: Vec<bool> = if params.crease_barrier {
+        let crease = crease_pixels(frame, &field, &|i| limits[i], s as usize, cos_max);
+        candidate
+            .iter()
+            .zip(&crease)
+            .map(|(&c, &k)| c && !k)
+            .collect()
+    } else {
+        candidate.clone()
+    };
+    let (mut labels, regions) = grow(w, h, &grown, params.eight_connected, joined);
     let band = (params.border_band_fraction * w.min(h) as f64).round() as usize;
     let outside = dead_border(frame, band);
     let mut objects = Vec::new();
@@ -140,24 +168,15 @@ pub fn object_threshold(p: &Vec3, params: &SegmentParams) -> f64 {
         .max(params.object_height_sigmas * params.sigma(p.z))
 }
 
-/// Whether the surface folds through a concave crease sharper than `acos(cos_max)` between
-/// neighbours `a` (at `p`) and `b` (at `q`): convex edges (normals diverging along `q − p`)
-/// never cut.
-fn concave_crease(f: &NormalField, a: usize, b: usize, p: &Vec3, q: &Vec3, cos_max: f64) -> bool {
-    let (Some(na), Some(nb)) = (f.get(a), f.get(b)) else {
-        return false;
-    };
-    na.dot(&nb) < cos_max && (nb - na).dot(&(q - p)) < 0.0
-}
-
-/// Connected regions of `candidate` pixels joined by `joined(a, b, steps)` (`steps` = pixel
-/// distance); returns provisional labels and each region's pixel indices.
+/// Connected regions of `candidate` pixels joined by `joined(a, b, (dc, dr), steps)` (`b` is
+/// `a` moved by `(dc, dr)`, `steps` pixels away); returns provisional labels and each region's
+/// pixel indices.
 fn grow(
     w: usize,
     h: usize,
     candidate: &[bool],
     eight: bool,
-    joined: impl Fn(usize, usize, f64) -> bool,
+    joined: impl Fn(usize, usize, (i64, i64), f64) -> bool,
 ) -> (Vec<u32>, Vec<Vec<usize>>) {
     const N4: [(i64, i64, f64); 4] = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0)];
     const D: f64 = std::f64::consts::SQRT_2;
@@ -186,7 +205,7 @@ fn grow(
                     continue;
                 }
                 let j = rr as usize * w + cc as usize;
-                if candidate[j] && labels[j] == NO_LABEL && joined(i, j, steps) {
+                if candidate[j] && labels[j] == NO_LABEL && joined(i, j, (dc, dr), steps) {
                     labels[j] = id;
                     region.push(j);
                     stack.push(j);
@@ -355,36 +374,5 @@ mod tests {
         assert_eq!(s.object_at(60, 40), Some(1));
         assert_eq!(s.object_at(101, 11), None);
         assert_eq!(s.mask(1).pixels.iter().filter(|&&m| m).count(), 400);
-    }
-
-    /// A box's convex edge never cuts; a V-groove (two faces folding towards the camera) at
-    /// 90° cuts when the limit is below 90°, and not when it is above.
-    #[test]
-    fn only_concave_creases_cut() {
-        let s = std::f64::consts::FRAC_1_SQRT_2;
-        // Camera looks along +z; normals face it (−z). Neighbours p (left) and q (right).
-        let (p, q) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.01, 0.0, 1.0));
-        let roof = NormalField::from(vec![
-            Some(Vec3::new(-s, 0.0, -s)),
-            Some(Vec3::new(s, 0.0, -s)),
-        ]);
-        let groove = NormalField::from(vec![
-            Some(Vec3::new(s, 0.0, -s)),
-            Some(Vec3::new(-s, 0.0, -s)),
-        ]);
-        let cos60 = 60f64.to_radians().cos();
-        assert!(!concave_crease(&roof, 0, 1, &p, &q, cos60), "a convex edge");
-        assert!(
-            concave_crease(&groove, 0, 1, &p, &q, cos60),
-            "a concave 90° fold"
-        );
-        assert!(!concave_crease(
-            &groove,
-            0,
-            1,
-            &p,
-            &q,
-            100f64.to_radians().cos()
-        ));
     }
 }
