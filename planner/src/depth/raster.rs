@@ -208,7 +208,7 @@ mod tests {
     fn only_blind_holes_are_filled() {
         let ring = mask(&["#####", "#...#", "#####"]);
         let mut m = ring.clone();
-        fill_unread_holes(&mut m, &vec![true; 15]);
+        fill_unread_holes(&mut m, &[true; 15]);
         assert!(m.pixels.iter().all(|&p| p));
         let mut m = ring.clone();
         let mut unread = vec![true; 15];
