@@ -257,6 +257,28 @@ enum Solid {
     },
     /// Centre, radius, height.
     Cylinder { c: Vec2, r: f64, h: f64 },
+    /// An open cup: centre, outer and inner radius, height, inner floor height.
+    Cup {
+        c: Vec2,
+        r: f64,
+        inner: f64,
+        h: f64,
+        floor: f64,
+    },
+}
+
+/// Ray parameters where `o + t·d` crosses the vertical cylinder of radius `r` about `c`.
+fn cylinder_roots(o: &V3, d: &V3, c: Vec2, r: f64) -> Option<(f64, f64)> {
+    let (ox, oy) = (o.x - c.x, o.y - c.y);
+    let a = d.x * d.x + d.y * d.y;
+    let b = 2.0 * (ox * d.x + oy * d.y);
+    let disc = b * b - 4.0 * a * (ox * ox + oy * oy - r * r);
+    (disc >= 0.0 && a > 0.0).then(|| {
+        (
+            (-b - disc.sqrt()) / (2.0 * a),
+            (-b + disc.sqrt()) / (2.0 * a),
+        )
+    })
 }
 
 impl Solid {
@@ -309,6 +331,33 @@ impl Solid {
                 }
                 best
             }
+            Solid::Cup {
+                c,
+                r,
+                inner,
+                h,
+                floor,
+            } => {
+                let rho = |t: f64| {
+                    let p = o + d * t;
+                    (Vec2::new(p.x, p.y) - c).norm()
+                };
+                let z = |t: f64| o.z + t * d.z;
+                let mut hits = Vec::new();
+                if d.z < 0.0 {
+                    let t = (h - o.z) / d.z;
+                    hits.extend(Some(t).filter(|&t| (inner..=r).contains(&rho(t))));
+                    let t = (floor - o.z) / d.z;
+                    hits.extend(Some(t).filter(|&t| rho(t) <= inner));
+                }
+                if let Some((t, _)) = cylinder_roots(o, d, c, r) {
+                    hits.extend(Some(t).filter(|&t| (0.0..=h).contains(&z(t))));
+                }
+                if let Some((_, t)) = cylinder_roots(o, d, c, inner) {
+                    hits.extend(Some(t).filter(|&t| (floor..=h).contains(&z(t))));
+                }
+                hits.into_iter().filter(|&t| t > 0.0).min_by(f64::total_cmp)
+            }
         }
     }
 
@@ -316,13 +365,13 @@ impl Solid {
     fn area(&self) -> f64 {
         match *self {
             Solid::Box { half, .. } => 4.0 * half.x * half.y,
-            Solid::Cylinder { r, .. } => std::f64::consts::PI * r * r,
+            Solid::Cylinder { r, .. } | Solid::Cup { r, .. } => std::f64::consts::PI * r * r,
         }
     }
 
     fn centre(&self) -> Vec2 {
         match *self {
-            Solid::Box { c, .. } | Solid::Cylinder { c, .. } => c,
+            Solid::Box { c, .. } | Solid::Cylinder { c, .. } | Solid::Cup { c, .. } => c,
         }
     }
 }
@@ -492,7 +541,7 @@ fn check_synthetic(cam: &Camera, noise_factor: f64, label: &str) -> usize {
         let (long, short) = min_rect(&fp.shape.outer_polygon(0));
         let (want_l, want_s) = match *solid {
             Solid::Box { half, .. } => (2.0 * half.x, 2.0 * half.y),
-            Solid::Cylinder { r, .. } => (2.0 * r, 2.0 * r),
+            Solid::Cylinder { r, .. } | Solid::Cup { r, .. } => (2.0 * r, 2.0 * r),
         };
         assert!(
             (long - want_l).abs() < 0.01 && (short - want_s).abs() < 0.01,
@@ -643,6 +692,63 @@ fn touching_boxes_split_at_their_concave_crease_with_the_barrier() {
     }
     let one = analyse(&frame, &SegmentParams::default()).unwrap();
     assert_eq!(one.objects().len(), 1);
+}
+
+/// An open cup (r = 4.5 cm, walls 4 mm, 10 cm tall, floor 1 cm up) seen from above: by
+/// default its rim, inner wall and floor are one object whose mask (the floor seen through the
+/// opening is part of it) matches the cup's silhouette; the crease barrier would cut the
+/// floor from the wall where they meet (printed, not required).
+#[test]
+fn an_open_cup_seen_from_above_stays_one_object() {
+    let cup = Solid::Cup {
+        c: Vec2::new(0.03, 0.02),
+        r: 0.045,
+        inner: 0.041,
+        h: 0.10,
+        floor: 0.01,
+    };
+    let k = Intrinsics {
+        fx: 300.0,
+        fy: 300.0,
+        cx: 211.5,
+        cy: 119.5,
+    };
+    let cam = Camera::looking(
+        k,
+        424,
+        240,
+        V3::new(0.0, 0.0, 0.8),
+        V3::new(0.0, 0.001, 0.0),
+    );
+    let (frame, who) = render(&cam, &[cup], 0.5, 5);
+    let truth = Mask {
+        width: cam.w,
+        height: cam.h,
+        pixels: who.iter().map(|&o| o == Some(0)).collect(),
+    };
+    let t = target_shape(&frame, &DepthParams::default()).unwrap();
+    let i = iou(&t.mask, &truth);
+    assert!(i > 0.9, "cup mask IoU {i}");
+    let area = t.shape.area();
+    assert!(
+        (area - cup.area()).abs() < 0.1 * cup.area(),
+        "footprint {area} vs {}",
+        cup.area()
+    );
+    let barrier = SegmentParams {
+        crease_barrier: true,
+        ..SegmentParams::default()
+    };
+    let cut = analyse(&frame, &barrier).unwrap();
+    let best = cut
+        .objects()
+        .iter()
+        .map(|o| iou(&cut.mask(o.id), &truth))
+        .fold(0.0, f64::max);
+    println!(
+        "cup with the crease barrier: {} objects, best IoU {best:.3}",
+        cut.objects().len()
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

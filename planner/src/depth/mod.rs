@@ -23,8 +23,9 @@
 //!   side of an object projects (a box's or cylinder's top covers its whole footprint, a bottle
 //!   seen from the side gives its front half); the raster puts it outward by about half a cell
 //!   (1 mm at the default 2 mm) per side;
-//! - the target mask fills the object's holes of unread pixels (dropouts), not holes through
-//!   which the support is seen.
+//! - the target mask is the object's silhouette: every hole filled (dropouts, a cup's floor
+//!   seen through its opening, but also a tape roll's hole), as the planner plans the outer
+//!   outline.
 
 pub mod footprint;
 pub mod normals;
@@ -83,8 +84,6 @@ pub struct DepthScene {
     pub plane: PlaneFit,
     /// Labels and objects.
     pub segmentation: Segmentation,
-    /// Per pixel: no depth reading.
-    pub unread: Vec<bool>,
 }
 
 /// Segments `frame` (steps 1–2).
@@ -108,7 +107,6 @@ pub fn analyse(frame: &DepthFrame, params: &SegmentParams) -> Result<DepthScene,
         pixel_angle,
         plane,
         segmentation,
-        unread: frame.points().iter().map(Option::is_none).collect(),
     })
 }
 
@@ -170,11 +168,12 @@ impl DepthScene {
         }
     }
 
-    /// The pixels of object `id` at the frame's size, with its holes of unread pixels (sensor
-    /// dropouts inside the object) filled: what `--mask-out` writes.
+    /// The silhouette of object `id` at the frame's size: its pixels with every hole filled
+    /// (sensor dropouts, and what is seen through an opening: a cup's floor below its rim),
+    /// i.e. the region whose outer outline the planner uses. What `--mask-out` writes.
     pub fn mask(&self, id: usize) -> Mask {
         let mut m = self.segmentation.mask(id);
-        raster::fill_unread_holes(&mut m, &self.unread);
+        raster::fill_holes(&mut m);
         m
     }
 

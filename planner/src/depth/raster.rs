@@ -87,50 +87,6 @@ pub fn fill_holes(mask: &mut Mask) {
     }
 }
 
-/// Sets every hole of `mask` (a 4-connected set of empty cells not reaching the grid's edge)
-/// whose cells are all `unread`: the sensor saw nothing there, so it is taken as part of the
-/// object; a hole showing the surface behind (any read cell) stays open.
-pub fn fill_unread_holes(mask: &mut Mask, unread: &[bool]) {
-    let (w, h) = (mask.width, mask.height);
-    let mut seen = vec![false; w * h];
-    let mut component = Vec::new();
-    for start in 0..w * h {
-        if mask.pixels[start] || seen[start] {
-            continue;
-        }
-        let (mut open, mut blind) = (false, true);
-        component.clear();
-        component.push(start);
-        seen[start] = true;
-        let mut k = 0;
-        while let Some(&i) = component.get(k) {
-            k += 1;
-            let (c, r) = (i % w, i / w);
-            open |= c == 0 || r == 0 || c + 1 == w || r + 1 == h;
-            blind &= unread.get(i).copied().unwrap_or(false);
-            for (cc, rr) in [
-                (c + 1, r),
-                (c.wrapping_sub(1), r),
-                (c, r + 1),
-                (c, r.wrapping_sub(1)),
-            ] {
-                if cc < w && rr < h {
-                    let j = rr * w + cc;
-                    if !mask.pixels[j] && !seen[j] {
-                        seen[j] = true;
-                        component.push(j);
-                    }
-                }
-            }
-        }
-        if !open && blind {
-            for &i in &component {
-                mask.pixels[i] = true;
-            }
-        }
-    }
-}
-
 /// Fills one empty cell of every 2×2 window whose set cells touch only diagonally, until none
 /// is left: the set is then "well composed" and its crack contours are simple.
 pub fn remove_pinches(mask: &mut Mask) {
@@ -201,20 +157,6 @@ mod tests {
             ".........",
         ]);
         assert_eq!(c, want);
-    }
-
-    /// The ring's hole of unread cells is filled; the same hole with one read cell stays.
-    #[test]
-    fn only_blind_holes_are_filled() {
-        let ring = mask(&["#####", "#...#", "#####"]);
-        let mut m = ring.clone();
-        fill_unread_holes(&mut m, &[true; 15]);
-        assert!(m.pixels.iter().all(|&p| p));
-        let mut m = ring.clone();
-        let mut unread = vec![true; 15];
-        unread[7] = false;
-        fill_unread_holes(&mut m, &unread);
-        assert_eq!(m, ring);
     }
 
     #[test]
