@@ -694,12 +694,12 @@ fn touching_boxes_split_at_their_concave_crease_with_the_barrier() {
     assert_eq!(one.objects().len(), 1);
 }
 
-/// An open cup (r = 4.5 cm, walls 4 mm, 10 cm tall, floor 1 cm up) seen from above: by
-/// default its rim, inner wall and floor are one object whose mask (the floor seen through the
-/// opening is part of it) matches the cup's silhouette; the crease barrier would cut the
-/// floor from the wall where they meet (printed, not required).
+/// An open cup (r = 4.5 cm, walls 4 mm, 10 cm tall, floor 1 cm up) seen from above: the floor
+/// seen through the opening lies 9 cm below the rim (a depth jump, another region or none),
+/// yet the target mask is the cup's silhouette (holes filled), IoU > 0.9, with or without the
+/// crease barrier, and its footprint is the disc within 10 %.
 #[test]
-fn an_open_cup_seen_from_above_stays_one_object() {
+fn an_open_cup_seen_from_above_gives_its_silhouette() {
     let cup = Solid::Cup {
         c: Vec2::new(0.03, 0.02),
         r: 0.045,
@@ -745,10 +745,7 @@ fn an_open_cup_seen_from_above_stays_one_object() {
         .iter()
         .map(|o| iou(&cut.mask(o.id), &truth))
         .fold(0.0, f64::max);
-    println!(
-        "cup with the crease barrier: {} objects, best IoU {best:.3}",
-        cut.objects().len()
-    );
+    assert!(best > 0.9, "with the barrier: best IoU {best}");
 }
 
 // ---------------------------------------------------------------------------------------------

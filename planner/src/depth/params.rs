@@ -68,8 +68,8 @@ pub struct SegmentParams {
     /// Make concave-crease pixels a barrier to growth (found between pixels a normal half
     /// window apart, so a fold that the smoothed normals blend is still seen). Default `false`:
     /// it separates objects touching at a fold (oblique views of boxes side by side), but it
-    /// also cuts a container's inner walls from its rim (a mug, a bowl seen from above), so it
-    /// is opt-in; the edge test above always applies.
+    /// also cuts an object's own concave folds (the Kinect frame's detergent bottle loses its
+    /// handle), so it is opt-in; the edge test above always applies.
     pub crease_barrier: bool,
     /// Grow regions over 8 neighbours (`true`, default: diagonal pixels of one object stay
     /// together) or 4.
