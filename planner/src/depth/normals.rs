@@ -7,23 +7,30 @@
 
 use crate::input::frame::{DepthFrame, Vec3};
 
-/// Unit normals of some pixels (`None`: not computed or undefined).
+/// Unit normals of some pixels, stored as `f32` (NaN: not computed or undefined) to keep a
+/// VGA field at 3.7 MB.
 pub struct NormalField {
-    normals: Vec<Option<Vec3>>,
+    normals: Vec<[f32; 3]>,
 }
+
+const NONE: [f32; 3] = [f32::NAN; 3];
 
 impl NormalField {
     /// The normal of pixel `i`.
     #[inline]
     pub fn get(&self, i: usize) -> Option<Vec3> {
-        self.normals.get(i).copied().flatten()
+        let n = self.normals.get(i)?;
+        (!n[0].is_nan()).then(|| Vec3::new(n[0] as f64, n[1] as f64, n[2] as f64))
     }
 }
 
 impl From<Vec<Option<Vec3>>> for NormalField {
     /// A field from given normals, pixel by pixel.
     fn from(normals: Vec<Option<Vec3>>) -> Self {
-        Self { normals }
+        let pack = |n: Option<Vec3>| n.map_or(NONE, |n| [n.x as f32, n.y as f32, n.z as f32]);
+        Self {
+            normals: normals.into_iter().map(pack).collect(),
+        }
     }
 }
 
@@ -41,26 +48,38 @@ pub fn normals(
         .enumerate()
         .map(|(i, &want)| {
             if !want {
-                return None;
+                return NONE;
             }
             let (c, r) = (i % w, i / w);
-            let p = frame.point(c, r)?;
-            let near = |q: Option<Vec3>| q.filter(|q| (q.z - p.z).abs() <= half as f64 * jump(p.z));
-            let th = tangent(
-                &p,
-                near(frame.point(c + half, r)),
-                near(back(c, half).and_then(|c| frame.point(c, r))),
-            )?;
-            let tv = tangent(
-                &p,
-                near(frame.point(c, r + half)),
-                near(back(r, half).and_then(|r| frame.point(c, r))),
-            )?;
-            let n = tv.cross(&th).try_normalize(0.0)?;
-            Some(if n.dot(&p) > 0.0 { -n } else { n })
+            normal_at(frame, c, r, jump, half)
+                .map_or(NONE, |n| [n.x as f32, n.y as f32, n.z as f32])
         })
         .collect();
     NormalField { normals }
+}
+
+/// The unit normal at `(c, r)`, facing the camera.
+fn normal_at(
+    frame: &DepthFrame,
+    c: usize,
+    r: usize,
+    jump: &impl Fn(f64) -> f64,
+    half: usize,
+) -> Option<Vec3> {
+    let p = frame.point(c, r)?;
+    let near = |q: Option<Vec3>| q.filter(|q| (q.z - p.z).abs() <= half as f64 * jump(p.z));
+    let th = tangent(
+        &p,
+        near(frame.point(c + half, r)),
+        near(back(c, half).and_then(|c| frame.point(c, r))),
+    )?;
+    let tv = tangent(
+        &p,
+        near(frame.point(c, r + half)),
+        near(back(r, half).and_then(|r| frame.point(c, r))),
+    )?;
+    let n = tv.cross(&th).try_normalize(0.0)?;
+    Some(if n.dot(&p) > 0.0 { -n } else { n })
 }
 
 /// Whether the surface folds through a concave crease sharper than `acos(cos_max)` between
@@ -170,7 +189,7 @@ mod tests {
     }
 
     /// A plane `z = 1 + 0.5·x` (tilted about the y axis) has normal `(0.5, 0, −1)/|·|` facing
-    /// the camera, at every pixel, interior or on the image edge.
+    /// the camera, at every pixel, interior or on the image edge (to `f32` storage, 1e-6).
     #[test]
     fn a_tilted_plane_has_its_normal_everywhere() {
         let k = Intrinsics {
@@ -189,7 +208,7 @@ mod tests {
         let want = Vec3::new(0.5, 0.0, -1.0).normalize();
         for i in 0..w * h {
             let n = field.get(i).unwrap();
-            assert!((n - want).norm() < 1e-9, "pixel {i}: {n}");
+            assert!((n - want).norm() < 1e-6, "pixel {i}: {n}");
         }
     }
 }

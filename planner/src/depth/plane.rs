@@ -86,14 +86,16 @@ pub fn fit_plane(frame: &DepthFrame, params: &SegmentParams) -> Result<PlaneFit,
         message,
     };
     let points = frame.points();
-    let valid: Vec<usize> = (0..points.len()).filter(|&i| points[i].is_some()).collect();
+    let valid: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| points[i as usize].is_some())
+        .collect();
     if valid.len() < 3 {
         return Err(no_plane(format!("{} valid pixels (3 needed)", valid.len())));
     }
     let mut rng = Rng::new(params.seed);
     let band = |p: &Vec3| params.plane_inlier_sigmas * params.sigma(p.z);
     let sample: Vec<(Vec3, f64)> = (0..params.ransac_samples)
-        .filter_map(|_| points[valid[rng.below(valid.len())]])
+        .filter_map(|_| points[valid[rng.below(valid.len())] as usize])
         .map(|p| (p, band(&p)))
         .collect();
     let mut best: Option<(usize, Plane)> = None;

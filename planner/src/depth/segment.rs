@@ -92,12 +92,13 @@ pub fn segment(
     let field = normals(frame, &candidate, &jump, params.normal_half_window_px);
     let cos_max = params.max_concave_angle_deg.to_radians().cos();
     // Per candidate pixel: depth and its jump limit (NaN elsewhere, which joins nothing).
-    let (zs, limits): (Vec<f64>, Vec<f64>) = pts
+    // (`f32`: a micrometre of depth is far below any threshold, and half the memory.)
+    let (zs, limits): (Vec<f32>, Vec<f32>) = pts
         .iter()
         .zip(&candidate)
         .map(|(p, &c)| match p {
-            Some(p) if c => (p.z, jump(p.z)),
-            _ => (f64::NAN, f64::NAN),
+            Some(p) if c => (p.z as f32, jump(p.z) as f32),
+            _ => (f32::NAN, f32::NAN),
         })
         .unzip();
     // The fold across edge a → b is judged between the farthest pixels up to `s` steps behind
@@ -115,7 +116,7 @@ pub fn segment(
             .unwrap_or(from)
     };
     let joined = |a: usize, b: usize, (dc, dr): (i64, i64), steps: f64| {
-        if (zs[a] - zs[b]).abs() > steps * 0.5 * (limits[a] + limits[b]) {
+        if (zs[a] - zs[b]).abs() > steps as f32 * 0.5 * (limits[a] + limits[b]) {
             return false;
         }
         let (a, b) = (reach(a, (-dc, -dr)), reach(b, (dc, dr)));
@@ -125,7 +126,7 @@ pub fn segment(
         }
     };
     let grown: Vec<bool> = if params.crease_barrier {
-        let crease = crease_pixels(frame, &field, &|i| limits[i], s as usize, cos_max);
+        let crease = crease_pixels(frame, &field, &|i| limits[i] as f64, s as usize, cos_max);
         candidate
             .iter()
             .zip(&crease)
