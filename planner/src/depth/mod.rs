@@ -27,6 +27,7 @@
 //!   seen through its opening, but also a tape roll's hole), as the planner plans the outer
 //!   outline.
 
+pub mod continuity;
 pub mod footprint;
 pub mod normals;
 pub mod params;

@@ -4,16 +4,14 @@
 //! 1. A pixel is an object candidate when its height above the plane exceeds
 //!    `max(min_object_height_m, object_height_sigmas · σ(z))`.
 //! 2. Each candidate gets a normal from central differences ([`super::normals`]).
-//! 3. Candidates are joined over 4 or 8 neighbours while depth is continuous (`|Δz|` within
-//!    the mean of the two pixels' limits `z·tan(max_incidence_deg)/f + jump_sigmas · σ(z)`,
-//!    times the pixel distance) and the surface does not fold through a concave crease
-//!    sharper than `max_concave_angle_deg` (judged between the pixels a normal half window
-//!    behind and beyond the edge, whose normals do not straddle it).
+//! 3. Candidates are joined over 4 or 8 neighbours while depth and normals are continuous
+//!    ([`super::continuity`]: no depth jump beyond what a surface seen at `max_incidence_deg`
+//!    and the noise allow, no concave crease sharper than `max_concave_angle_deg`).
 //! 4. Regions smaller than `min_object_pixels` or `min_object_area_m2` are dropped; a region
 //!    touching the image edge (or the sensor's dead band joined to it) is flagged `border`.
 //! 5. Objects are numbered by distance (`id 0` nearest): the median range `|p|` of their points.
 
-use super::normals::{concave_crease, crease_pixels, normals};
+use super::continuity::Continuity;
 use super::params::SegmentParams;
 use super::plane::Plane;
 use crate::input::frame::{DepthFrame, Vec3};
@@ -87,54 +85,13 @@ pub fn segment(
         .iter()
         .map(|p| p.is_some_and(|p| plane.height(&p) > object_threshold(&p, params)))
         .collect();
-    let slope = pixel_angle * params.max_incidence_deg.to_radians().tan();
-    let jump = |z: f64| z * slope + params.jump_sigmas * params.sigma(z);
-    let field = normals(frame, &candidate, &jump, params.normal_half_window_px);
-    let cos_max = params.max_concave_angle_deg.to_radians().cos();
-    // Per candidate pixel: depth and its jump limit (NaN elsewhere, which joins nothing).
-    // (`f32`: a micrometre of depth is far below any threshold, and half the memory.)
-    let (zs, limits): (Vec<f32>, Vec<f32>) = pts
-        .iter()
-        .zip(&candidate)
-        .map(|(p, &c)| match p {
-            Some(p) if c => (p.z as f32, jump(p.z) as f32),
-            _ => (f32::NAN, f32::NAN),
-        })
-        .unzip();
-    // The fold across edge a → b is judged between the farthest pixels up to `s` steps behind
-    // a and beyond b that have normals: their stencils (half window `s`) stay on their own side
-    // of a crease at a–b, where a's and b's own normals blend the two faces.
-    let s = params.normal_half_window_px as i64;
-    let reach = |from: usize, (dc, dr): (i64, i64)| {
-        let (c, r) = ((from % w) as i64, (from / w) as i64);
-        (1..=s)
-            .rev()
-            .map(|k| (c + dc * k, r + dr * k))
-            .filter(|&(c, r)| c >= 0 && r >= 0 && c < w as i64 && r < h as i64)
-            .map(|(c, r)| r as usize * w + c as usize)
-            .find(|&i| field.get(i).is_some())
-            .unwrap_or(from)
-    };
-    let joined = |a: usize, b: usize, (dc, dr): (i64, i64), steps: f64| {
-        if (zs[a] - zs[b]).abs() > steps as f32 * 0.5 * (limits[a] + limits[b]) {
-            return false;
-        }
-        let (a, b) = (reach(a, (-dc, -dr)), reach(b, (dc, dr)));
-        match (pts[a], pts[b]) {
-            (Some(p), Some(q)) => !concave_crease(&field, a, b, &p, &q, cos_max),
-            _ => false,
-        }
-    };
-    let grown: Vec<bool> = if params.crease_barrier {
-        let crease = crease_pixels(frame, &field, &|i| limits[i] as f64, s as usize, cos_max);
-        candidate
-            .iter()
-            .zip(&crease)
-            .map(|(&c, &k)| c && !k)
-            .collect()
+    let continuity = Continuity::new(frame, &candidate, pixel_angle, params);
+    let grown = if params.crease_barrier {
+        continuity.without_creases(frame, &candidate)
     } else {
-        candidate.clone()
+        candidate
     };
+    let joined = |a, b, d, steps| continuity.joined(a, b, d, steps);
     let (mut labels, regions) = grow(w, h, &grown, params.eight_connected, joined);
     let band = (params.border_band_fraction * w.min(h) as f64).round() as usize;
     let outside = dead_border(frame, band);
