@@ -72,6 +72,10 @@ pub const VERIFY_GRID_BITS: u32 = 27;
 /// soundness of either side.
 pub const VERIFY_SNAP_UNITS: f64 = 32.0;
 
+/// Relative tolerance of a plane through three points (depth frames): the points are collinear
+/// when `|(b − a) × (c − a)| ≤ PLANE_DEGENERATE_SIN · |b − a| · |c − a|` (the sine of their angle).
+pub const PLANE_DEGENERATE_SIN: f64 = 1e-6;
+
 /// Twice the signed area of the triangle `(a, b, c)`: positive when `a → b → c` turns left (CCW).
 #[inline]
 pub fn orient2d(a: Vec2, b: Vec2, c: Vec2) -> f64 {

@@ -11,7 +11,8 @@
 //! [`input`] → [`boundary`] → [`convexify`] → [`pivots`] → [`cspace`] (with [`hull`]) →
 //! [`search`] → [`etplanning`] → [`plan`], reported to a [`recorder::Recorder`]. Parameters are
 //! in [`params`], results in [`outcome`]; [`report`] turns them into JSON and text, and the
-//! feature-gated `rrd` module writes Rerun recordings.
+//! feature-gated `rrd` module writes Rerun recordings. Depth frames become a target outline in
+//! [`depth`]; [`verify`] certifies cages in SE(2).
 //!
 //! ```
 //! use caging_planner::{input::builtin, plan::{plan, PlanParams}};
@@ -25,6 +26,7 @@
 pub mod boundary;
 pub mod convexify;
 pub mod cspace;
+pub mod depth;
 pub mod etplanning;
 pub mod hull;
 pub mod input;
