@@ -322,11 +322,13 @@ fn finger_radius_is_the_drawn_radius() {
 #[derive(Default)]
 struct Generations(Vec<GenerationReport>);
 
-impl Recorder for Generations {
+impl caging_planner::search::SearchObserver for Generations {
     fn generation(&mut self, report: &GenerationReport) {
         self.0.push(report.clone());
     }
 }
+impl caging_planner::etplanning::AttemptObserver for Generations {}
+impl Recorder for Generations {}
 
 fn ga_generations(shape: &caging_planner::input::Shape, seed: u64) -> Vec<GenerationReport> {
     let mut g = Generations::default();

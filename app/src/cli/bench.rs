@@ -15,7 +15,7 @@ use caging_planner::input::{load_shape, Shape};
 use caging_planner::plan::{prepare, PlanParams, Prepared, Timing};
 use caging_planner::search::exact::Exact;
 use caging_planner::search::exhaustive::Exhaustive;
-use caging_planner::search::ga::{Ga, GaParams};
+use caging_planner::search::ga::Ga;
 use caging_planner::search::SetSearch;
 use caging_planner::tau::TauContext;
 use clap::Args;
@@ -132,25 +132,27 @@ fn bench_shape(
     let table = &prep.table;
     let et = Prepared::et_params(params);
     let ctx = prep.tau_context(shape);
-    let ga_params = GaParams {
-        seed: params.seed,
-        ..params.ga.clone()
-    };
+    let ga_params = params.ga.clone();
+    let seed = params.seed;
     let exh = if exhaustive {
         Some(run_solver(table, &et, &ctx, &mut Exhaustive)?)
     } else {
         None
     };
     let exact = run_solver(table, &et, &ctx, &mut Exact)?;
-    let ga = run_solver(table, &et, &ctx, &mut Ga::new(ga_params.clone()))?;
+    let ga = run_solver(table, &et, &ctx, &mut Ga::new(ga_params.clone(), seed))?;
     let agree = exh.as_ref().map(|x| {
         x.margin.map(f64::to_bits) == exact.margin.map(f64::to_bits)
             && x.scatter.map(f64::to_bits) == exact.scatter.map(f64::to_bits)
             && fingers.iter().all(|&n| {
-                let a = caging_planner::search::exhaustive::max_margin(table, n)
+                let a = caging_planner::search::exhaustive::max_margin(table, n, &())
+                    .ok()
+                    .flatten()
                     .map(|m| m.margin.to_bits());
-                let b =
-                    caging_planner::search::exact::max_margin(table, n).map(|m| m.margin.to_bits());
+                let b = caging_planner::search::exact::max_margin(table, n, &())
+                    .ok()
+                    .flatten()
+                    .map(|m| m.margin.to_bits());
                 a == b
             })
     });
@@ -158,9 +160,16 @@ fn bench_shape(
         .iter()
         .filter(|&&n| n >= 3 && n <= table.len())
         .map(|&n| {
-            let best = caging_planner::search::exact::max_margin(table, n).map(|m| m.margin);
-            let mut g = Ga::new(ga_params.clone());
-            let got = g.max_margin(table, n, &mut ()).map(|m| m.margin);
+            let best = caging_planner::search::exact::max_margin(table, n, &())
+                .ok()
+                .flatten()
+                .map(|m| m.margin);
+            let mut g = Ga::new(ga_params.clone(), seed);
+            let got = g
+                .max_margin(table, n, &mut ())
+                .ok()
+                .flatten()
+                .map(|m| m.margin);
             let (_, found_at, generations) = g.stats.max_phase.last().copied().unwrap_or((n, 0, 0));
             let ratio = match (best, got) {
                 (Some(b), Some(x)) if b > 0.0 => Some(x / b),

@@ -3,11 +3,11 @@
 use super::CliError;
 use caging_planner::input::{builtin, load_shape, Shape};
 use caging_planner::margin::ScatterKind;
-use caging_planner::plan::PlanParams;
+use caging_planner::plan::{ParamProblem, PlanError, PlanParams};
 use caging_planner::recorder::Recorder;
 use caging_planner::rrd::RrdRecorder;
 use caging_planner::search::SolverKind;
-use caging_planner::tau::TauRule;
+use caging_planner::tau::{TauError, TauRule};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -89,7 +89,6 @@ impl PlanFlags {
             scatter,
             ..PlanParams::default()
         };
-        p.ga.seed = self.seed;
         if let Some(n) = self.ga_population {
             p.ga.population = n;
         }
@@ -98,6 +97,20 @@ impl PlanFlags {
         }
         Ok(p)
     }
+}
+
+/// A planning error as the command line reports it: the planner's words (which name parameters,
+/// not flags), the shape it was about, and the flag to use where one fixes it.
+pub fn plan_error(shape: &str, e: &PlanError) -> CliError {
+    let needs_resolution = matches!(e, PlanError::InvalidParams(ps) if ps.iter().any(|p| {
+        matches!(p, ParamProblem::Tau(TauError::NeedsResolution(_)))
+    }));
+    let hint = if needs_resolution {
+        " (pass --px-per-unit)"
+    } else {
+        ""
+    };
+    CliError::input(format!("{shape}: {e}{hint}"))
 }
 
 /// A shape argument: a file (`.json` outline/dataset, `.png` mask) or a built-in name

@@ -1,6 +1,6 @@
 //! `caging plan SHAPE [flags] [--json] [--save F]`.
 
-use super::common::{load_shape_arg, with_recorder, PlanFlags};
+use super::common::{load_shape_arg, plan_error, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::plan::plan_with_recorder;
 use caging_planner::report::{plan_json, plan_table};
@@ -30,7 +30,7 @@ pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
     let params = args.flags.to_params()?;
     let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
         plan_with_recorder(&shape, &params, rec)
-            .map_err(|e| CliError::input(format!("{}: {e}", args.shape)))
+            .map_err(|e| plan_error(&args.shape, &e))
     })?;
     if args.json {
         let text = serde_json::to_string_pretty(&plan_json(&report)).map_err(CliError::failure)?;

@@ -348,7 +348,7 @@ fn teaching(ui: &mut Ui, session: &Session, commands: &mut Vec<Command>) {
     } else {
         palette::LIMITING
     };
-    ui.colored_label(color, verdict.sentence(u));
+    ui.colored_label(color, verdict.sentence(u.as_str()));
     egui::Grid::new("finger_margins")
         .striped(true)
         .show(ui, |ui| {

@@ -92,7 +92,7 @@ pub struct GenerationCollector {
     pub on_generation: Option<Box<dyn Fn(usize) + Send>>,
 }
 
-impl Recorder for GenerationCollector {
+impl caging_planner::search::SearchObserver for GenerationCollector {
     fn generation(&mut self, report: &GenerationReport) {
         self.generations.push(report.clone());
         if let Some(f) = &self.on_generation {
@@ -100,6 +100,10 @@ impl Recorder for GenerationCollector {
         }
     }
 }
+
+impl caging_planner::etplanning::AttemptObserver for GenerationCollector {}
+
+impl Recorder for GenerationCollector {}
 
 /// Largest pivot count for which the candidate table is enumerated (exhaustively).
 pub const CANDIDATE_PIVOT_LIMIT: usize = 120;
@@ -149,13 +153,15 @@ pub fn candidate_table(report: &PlanReport) -> Result<Vec<MinScatter>, String> {
         ));
     }
     let threshold = plan.tau + MARGIN_REL_TOL * report.table.scale();
-    Ok(candidates(
+    candidates(
         &report.table,
         plan.fingers.len(),
         threshold,
         report.params.scatter,
         CANDIDATE_ROWS,
-    ))
+        &(),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Whether planning is quick enough to run on the UI thread (a few ms at 48 pivots).

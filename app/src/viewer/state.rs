@@ -137,7 +137,6 @@ impl SavedParams {
             scatter: self.scatter,
             ..PlanParams::default()
         };
-        p.ga.seed = self.seed;
         p.ga.population = self.ga_population;
         p.ga.generations = self.ga_generations;
         p.ga.stagnation = self.ga_stagnation;

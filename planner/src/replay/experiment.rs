@@ -320,8 +320,8 @@ fn resolution_trial(
         )));
     };
     let Ok(traced) = shape_from_mask(
-        Path::new(&shape.name()),
-        &shape.name(),
+        Path::new(shape.name()),
+        shape.name(),
         &mask,
         &MaskParams {
             min_component_pixels: 1,
