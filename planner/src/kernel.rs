@@ -76,6 +76,28 @@ pub const VERIFY_SNAP_UNITS: f64 = 32.0;
 /// when `|(b − a) × (c − a)| ≤ PLANE_DEGENERATE_SIN · |b − a| · |c − a|` (the sine of their angle).
 pub const PLANE_DEGENERATE_SIN: f64 = 1e-6;
 
+/// 3D (`spatial`): relative tolerance, times the object's diameter, for "on the plane": hull
+/// vertices of one facet, coplanar and collinear finger positions, flat meshes.
+pub const SPATIAL_PLANE_REL_TOL: f64 = 1e-9;
+
+/// 3D: two adjacent hull triangles are one facet when their unit normals' dot product exceeds
+/// `1 − SPATIAL_COPLANAR_DOT_TOL` (about 1.4 µrad) and their vertices lie on the merged plane.
+pub const SPATIAL_COPLANAR_DOT_TOL: f64 = 1e-12;
+
+/// 3D: relative tolerance, times the object's diameter, of the depth LP's optimality test
+/// (a constraint slack below `−SPATIAL_LP_REL_TOL · scale` is violated). Tighter values let
+/// rounding in ill-conditioned bases (a smooth mesh's nearly parallel facets) stall the
+/// simplex; the reported depth is the one attained at the point found, so it never overstates.
+pub const SPATIAL_LP_REL_TOL: f64 = 1e-10;
+
+/// 3D: smallest pivot element the depth LP's ratio test accepts (the basis matrix has unit
+/// normals and ones as columns, so this is unitless).
+pub const SPATIAL_LP_PIVOT_TOL: f64 = 1e-10;
+
+/// 3D: a winding number counts only when the sum of solid angles is within this of an integer
+/// multiple of 4π (relative to 4π).
+pub const WINDING_TOL: f64 = 1e-6;
+
 /// Twice the signed area of the triangle `(a, b, c)`: positive when `a → b → c` turns left (CCW).
 #[inline]
 pub fn orient2d(a: Vec2, b: Vec2, c: Vec2) -> f64 {

@@ -43,6 +43,7 @@ pub mod rng;
 #[cfg(feature = "rerun")]
 pub mod rrd;
 pub mod search;
+pub mod spatial;
 pub mod tau;
 pub mod tunables;
 pub mod units;
