@@ -19,7 +19,7 @@ use caging_planner::search::ga::Ga;
 use caging_planner::search::SetSearch;
 use caging_planner::tau::TauContext;
 use clap::Args;
-use serde_json::json;
+use serde_json::{json, Value};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -212,27 +212,27 @@ fn fmt_opt(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.6}"))
 }
 
-/// Runs `caging bench`.
-#[allow(clippy::write_literal)] // the header's literals line up with the rows' format string
-pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
-    let dirs = if args.dirs.is_empty() {
+/// The folders to read: the given ones, or `assets/shapes`.
+fn bench_dirs(args: &BenchArgs) -> Vec<PathBuf> {
+    if args.dirs.is_empty() {
         vec![PathBuf::from("assets/shapes")]
     } else {
         args.dirs.clone()
-    };
-    let files = shape_files(&dirs)?;
-    if files.is_empty() {
-        return Err(CliError::input(format!(
-            "no .json or .png shape in {}",
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
     }
-    let params = args.flags.to_params()?;
+}
+
+/// Every file benched, with its row or its error message.
+type Benched = (Vec<(PathBuf, Row)>, Vec<(PathBuf, String)>);
+
+/// Benches every file, printing progress to `err` on long runs.
+fn bench_files(
+    files: &[PathBuf],
+    params: &PlanParams,
+    args: &BenchArgs,
+    err: &mut dyn Write,
+) -> Benched {
     let mut rows = Vec::new();
-    let mut errors: Vec<(PathBuf, String)> = Vec::new();
+    let mut errors = Vec::new();
     let start = Instant::now();
     for (k, f) in files.iter().enumerate() {
         if files.len() > 20 && (k % 25 == 0 || k + 1 == files.len()) {
@@ -247,13 +247,26 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
         }
         match load_shape(f)
             .map_err(CliError::input)
-            .and_then(|s| bench_shape(&s, &params, &args.fingers, !args.no_exhaustive))
+            .and_then(|s| bench_shape(&s, params, &args.fingers, !args.no_exhaustive))
         {
             Ok(r) => rows.push((f.clone(), r)),
             Err(e) => errors.push((f.clone(), e.message)),
         }
     }
-    let top = args.fingers.iter().copied().max().unwrap_or(4);
+    (rows, errors)
+}
+
+/// The bench's summary: medians, agreement and the GA's quality at the largest finger count.
+struct Summary {
+    json: Value,
+    agree: usize,
+    compared: usize,
+    top: usize,
+}
+
+fn summarise(benched: &Benched, params: &PlanParams, fingers: &[usize]) -> Summary {
+    let (rows, errors) = benched;
+    let top = fingers.iter().copied().max().unwrap_or(4);
     let ratios: Vec<f64> = rows
         .iter()
         .filter_map(|(_, r)| {
@@ -264,11 +277,11 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
         })
         .collect();
     let reached = ratios.iter().filter(|&&r| r >= 0.99).count();
-    let agree_n = rows.iter().filter(|(_, r)| r.agree == Some(true)).count();
+    let agree = rows.iter().filter(|(_, r)| r.agree == Some(true)).count();
     let compared = rows.iter().filter(|(_, r)| r.agree.is_some()).count();
     let med =
         |f: &dyn Fn(&Row) -> Option<f64>| median(rows.iter().filter_map(|(_, r)| f(r)).collect());
-    let summary = json!({
+    let json = json!({
         "shapes": rows.len(),
         "errors": errors.len(),
         "pivots": params.pivots,
@@ -277,105 +290,146 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
             "exact": med(&|r| Some(r.exact.ms)),
             "ga": med(&|r| Some(r.ga.ms)),
         },
-        "exact_equals_exhaustive": {"agree": agree_n, "compared": compared},
+        "exact_equals_exhaustive": {"agree": agree, "compared": compared},
         "ga_ratio_fingers": top,
         "ga_median_ratio": median(ratios.clone()),
         "ga_share_at_least_99": if ratios.is_empty() { f64::NAN } else { reached as f64 / ratios.len() as f64 },
         "ga_median_found_at": med(&|r| r.quality.iter().find(|q| q.fingers == top).map(|q| q.found_at as f64)),
     });
-    if args.json {
-        let rows_json: Vec<_> = rows
-            .iter()
-            .map(|(f, r)| {
-                let run = |s: &SolverRun| json!({"ms": s.ms, "fingers": s.fingers, "margin": s.margin, "scatter": s.scatter,
-                    "gmax": s.gmax.iter().map(|(n, g)| json!({"fingers": n, "global_max": g})).collect::<Vec<_>>()});
-                json!({
-                    "file": f.display().to_string(), "name": r.name, "pivots": r.pivots,
-                    "exhaustive": r.exhaustive.as_ref().map(run), "exact": run(&r.exact), "ga": run(&r.ga),
-                    "exact_equals_exhaustive": r.agree,
-                    "ga_quality": r.quality.iter().map(|q| json!({"fingers": q.fingers, "ratio": q.ratio, "found_at": q.found_at, "generations": q.generations})).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        let errs: Vec<_> = errors
-            .iter()
-            .map(|(f, m)| json!({"file": f.display().to_string(), "error": m}))
-            .collect();
-        let doc = json!({"schema": "caging.bench/1", "rows": rows_json, "errors": errs, "summary": summary});
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
-        )?;
-    } else {
-        writeln!(
-            out,
-            "{:<22} {:>5} | {:>9} {:>10} | {:>9} {:>10} | {:>9} {:>10} | {:>5} | {}",
-            "shape",
-            "N",
-            "exh ms",
-            "exh b",
-            "exact ms",
-            "exact b",
-            "ga ms",
-            "ga b",
-            "same",
-            "ga gmax/exact (n: ratio @gen)"
-        )?;
-        for (_, r) in &rows {
-            let q: Vec<String> = r
-                .quality
-                .iter()
-                .map(|q| {
-                    format!(
-                        "{}: {} @{}",
-                        q.fingers,
-                        q.ratio.map_or("-".into(), |x| format!("{x:.4}")),
-                        q.found_at
-                    )
-                })
-                .collect();
-            writeln!(
-                out,
-                "{:<22} {:>5} | {:>9} {:>10} | {:>9.3} {:>10} | {:>9.3} {:>10} | {:>5} | {}",
-                truncate(&r.name, 22),
-                r.pivots,
-                r.exhaustive
-                    .as_ref()
-                    .map_or("-".into(), |x| format!("{:.3}", x.ms)),
-                r.exhaustive
-                    .as_ref()
-                    .map_or("-".into(), |x| fmt_opt(x.margin)),
-                r.exact.ms,
-                fmt_opt(r.exact.margin),
-                r.ga.ms,
-                fmt_opt(r.ga.margin),
-                r.agree.map_or("-", |a| if a { "yes" } else { "NO" }),
-                q.join(", ")
-            )?;
-        }
-        for (f, m) in &errors {
-            writeln!(out, "error: {}: {m}", f.display())?;
-        }
-        let s = &summary;
-        writeln!(
-            out,
-            "\nsummary: {} shapes ({} errors) at {} pivots; median ms: exhaustive {:.3}, exact {:.3}, ga {:.3}; exact = exhaustive on {}/{}; GA gmax ≥ 99 % of exact at n = {} on {:.1} % of shapes (median ratio {:.4}, median generation {})",
-            rows.len(),
-            errors.len(),
-            params.pivots,
-            s["median_ms"]["exhaustive"].as_f64().unwrap_or(f64::NAN),
-            s["median_ms"]["exact"].as_f64().unwrap_or(f64::NAN),
-            s["median_ms"]["ga"].as_f64().unwrap_or(f64::NAN),
-            agree_n,
-            compared,
-            top,
-            100.0 * s["ga_share_at_least_99"].as_f64().unwrap_or(f64::NAN),
-            s["ga_median_ratio"].as_f64().unwrap_or(f64::NAN),
-            s["ga_median_found_at"].as_f64().unwrap_or(f64::NAN),
-        )?;
+    Summary {
+        json,
+        agree,
+        compared,
+        top,
     }
-    Ok(if compared > agree_n {
+}
+
+/// The `caging.bench/1` JSON.
+fn bench_json(benched: &Benched, summary: &Summary) -> Value {
+    let (rows, errors) = benched;
+    let rows_json: Vec<_> = rows
+        .iter()
+        .map(|(f, r)| {
+            let run = |s: &SolverRun| json!({"ms": s.ms, "fingers": s.fingers, "margin": s.margin, "scatter": s.scatter,
+                "gmax": s.gmax.iter().map(|(n, g)| json!({"fingers": n, "global_max": g})).collect::<Vec<_>>()});
+            json!({
+                "file": f.display().to_string(), "name": r.name, "pivots": r.pivots,
+                "exhaustive": r.exhaustive.as_ref().map(run), "exact": run(&r.exact), "ga": run(&r.ga),
+                "exact_equals_exhaustive": r.agree,
+                "ga_quality": r.quality.iter().map(|q| json!({"fingers": q.fingers, "ratio": q.ratio, "found_at": q.found_at, "generations": q.generations})).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let errs: Vec<_> = errors
+        .iter()
+        .map(|(f, m)| json!({"file": f.display().to_string(), "error": m}))
+        .collect();
+    json!({"schema": "caging.bench/1", "rows": rows_json, "errors": errs, "summary": summary.json})
+}
+
+/// One table line of a shape.
+fn row_line(r: &Row) -> String {
+    let q: Vec<String> = r
+        .quality
+        .iter()
+        .map(|q| {
+            format!(
+                "{}: {} @{}",
+                q.fingers,
+                q.ratio.map_or("-".into(), |x| format!("{x:.4}")),
+                q.found_at
+            )
+        })
+        .collect();
+    format!(
+        "{:<22} {:>5} | {:>9} {:>10} | {:>9.3} {:>10} | {:>9.3} {:>10} | {:>5} | {}",
+        truncate(&r.name, 22),
+        r.pivots,
+        r.exhaustive
+            .as_ref()
+            .map_or("-".into(), |x| format!("{:.3}", x.ms)),
+        r.exhaustive
+            .as_ref()
+            .map_or("-".into(), |x| fmt_opt(x.margin)),
+        r.exact.ms,
+        fmt_opt(r.exact.margin),
+        r.ga.ms,
+        fmt_opt(r.ga.margin),
+        r.agree.map_or("-", |a| if a { "yes" } else { "NO" }),
+        q.join(", ")
+    )
+}
+
+/// The bench as a table: a header, one line per shape, the errors, the summary.
+#[allow(clippy::write_literal)] // the header's literals line up with the rows' format string
+fn write_table(
+    out: &mut dyn Write,
+    benched: &Benched,
+    summary: &Summary,
+    pivots: usize,
+) -> std::io::Result<()> {
+    let (rows, errors) = benched;
+    writeln!(
+        out,
+        "{:<22} {:>5} | {:>9} {:>10} | {:>9} {:>10} | {:>9} {:>10} | {:>5} | {}",
+        "shape",
+        "N",
+        "exh ms",
+        "exh b",
+        "exact ms",
+        "exact b",
+        "ga ms",
+        "ga b",
+        "same",
+        "ga gmax/exact (n: ratio @gen)"
+    )?;
+    for (_, r) in rows {
+        writeln!(out, "{}", row_line(r))?;
+    }
+    for (f, m) in errors {
+        writeln!(out, "error: {}: {m}", f.display())?;
+    }
+    let s = &summary.json;
+    writeln!(
+        out,
+        "\nsummary: {} shapes ({} errors) at {} pivots; median ms: exhaustive {:.3}, exact {:.3}, ga {:.3}; exact = exhaustive on {}/{}; GA gmax ≥ 99 % of exact at n = {} on {:.1} % of shapes (median ratio {:.4}, median generation {})",
+        rows.len(),
+        errors.len(),
+        pivots,
+        s["median_ms"]["exhaustive"].as_f64().unwrap_or(f64::NAN),
+        s["median_ms"]["exact"].as_f64().unwrap_or(f64::NAN),
+        s["median_ms"]["ga"].as_f64().unwrap_or(f64::NAN),
+        summary.agree,
+        summary.compared,
+        summary.top,
+        100.0 * s["ga_share_at_least_99"].as_f64().unwrap_or(f64::NAN),
+        s["ga_median_ratio"].as_f64().unwrap_or(f64::NAN),
+        s["ga_median_found_at"].as_f64().unwrap_or(f64::NAN),
+    )
+}
+
+/// Runs `caging bench`.
+pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
+    let dirs = bench_dirs(&args);
+    let files = shape_files(&dirs)?;
+    if files.is_empty() {
+        let names: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+        return Err(CliError::input(format!(
+            "no .json or .png shape in {}",
+            names.join(", ")
+        )));
+    }
+    let params = args.flags.to_params()?;
+    let benched = bench_files(&files, &params, &args, err);
+    let summary = summarise(&benched, &params, &args.fingers);
+    if args.json {
+        let text = serde_json::to_string_pretty(&bench_json(&benched, &summary))
+            .map_err(CliError::failure)?;
+        writeln!(out, "{text}")?;
+    } else {
+        write_table(out, &benched, &summary, params.pivots)?;
+    }
+    Ok(if summary.compared > summary.agree {
         EXIT_FAILURE
     } else {
         EXIT_OK

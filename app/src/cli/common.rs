@@ -11,89 +11,119 @@ use caging_planner::tau::{TauError, TauRule};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
-/// The planner's parameters as flags (DESIGN §9).
-#[derive(Args, Debug, Clone)]
+/// `help` followed by the default the planner gives it, so the help shows the defaults of
+/// [`PlanParams::default`] without typing them again.
+fn with_default(help: &str, value: impl std::fmt::Display) -> String {
+    format!("{help} [default: {value}]")
+}
+
+fn defaults() -> PlanParams {
+    PlanParams::default()
+}
+
+/// The planner's parameters as flags (DESIGN §9). Every flag is optional: the parameters start
+/// from `--params FILE.json` (a `PlanParams` JSON, missing keys at their defaults) or from
+/// [`PlanParams::default`], and each flag given overrides its parameter.
+#[derive(Args, Debug, Clone, Default)]
 pub struct PlanFlags {
-    /// Pivot count N.
-    #[arg(long, default_value_t = 48)]
-    pub pivots: usize,
-    /// First finger count tried.
-    #[arg(long, default_value_t = 3)]
-    pub min_fingers: usize,
-    /// Last finger count tried (at most 6).
-    #[arg(long, default_value_t = 4)]
-    pub max_fingers: usize,
-    /// Search: exhaustive, exact, ga, or auto (exact up to 1200 pivots, GA beyond).
-    #[arg(long, default_value = "auto")]
-    pub solver: String,
-    /// Seed of the GA (and of every random choice).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Finger radius, in the shape's units (planning on the object grown by it).
-    #[arg(long, default_value_t = 0.0)]
-    pub finger_radius: f64,
-    /// τ rule: `default` (scale-free) or `paper` (squared pixel margins).
-    #[arg(long, default_value = "default")]
-    pub tau_rule: String,
+    /// A `PlanParams` JSON file (as `caging plan --json` prints under `params`, or the viewer
+    /// saves); flags given on the command line override it.
+    #[arg(long, value_name = "FILE.json")]
+    pub params: Option<PathBuf>,
+    #[arg(long, help = with_default("Pivot count N", defaults().pivots))]
+    pub pivots: Option<usize>,
+    #[arg(long, help = with_default("First finger count tried", defaults().min_fingers))]
+    pub min_fingers: Option<usize>,
+    #[arg(long, help = with_default("Last finger count tried (at most 6)", defaults().max_fingers))]
+    pub max_fingers: Option<usize>,
+    #[arg(long, help = with_default("Search: exhaustive, exact, ga, or auto (exact up to 1200 pivots, GA beyond)", defaults().solver.name()))]
+    pub solver: Option<String>,
+    #[arg(long, help = with_default("Seed of the GA (and of every random choice)", defaults().seed))]
+    pub seed: Option<u64>,
+    #[arg(long, help = with_default("Finger radius, in the shape's units (planning on the object grown by it)", defaults().finger_radius))]
+    pub finger_radius: Option<f64>,
+    /// τ rule: `default` (scale-free) or `paper` (squared pixel margins) [default: default].
+    #[arg(long)]
+    pub tau_rule: Option<String>,
     /// Sensor resolution for `--tau-rule paper` (pixels per shape unit).
     #[arg(long)]
     pub px_per_unit: Option<f64>,
-    /// Scatter: `perimeter` or `pairwise`.
-    #[arg(long, default_value = "perimeter")]
-    pub scatter: String,
-    /// GA population.
+    /// Scatter: `perimeter` or `pairwise` [default: perimeter].
     #[arg(long)]
+    pub scatter: Option<String>,
+    #[arg(long, help = with_default("GA population", defaults().ga.population))]
     pub ga_population: Option<usize>,
-    /// GA generations per phase.
-    #[arg(long)]
+    #[arg(long, help = with_default("GA generations per phase", defaults().ga.generations))]
     pub ga_generations: Option<usize>,
 }
 
+/// Reads a `PlanParams` JSON file; a bad file is an input error naming it.
+pub fn read_params(path: &Path) -> Result<PlanParams, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("{}: cannot read the parameters: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "{}: not a PlanParams JSON: {e}",
+            path.display()
+        ))
+    })
+}
+
 impl PlanFlags {
-    /// The planner parameters these flags describe.
+    /// The planner parameters these flags describe: `--params` (or the defaults), overridden by
+    /// every flag given.
     pub fn to_params(&self) -> Result<PlanParams, CliError> {
-        let solver = SolverKind::parse(&self.solver).ok_or_else(|| {
-            CliError::input(format!(
-                "--solver {}: expected exhaustive, exact, ga or auto",
-                self.solver
-            ))
-        })?;
-        let tau = match self.tau_rule.as_str() {
-            "default" => TauRule::default(),
-            "paper" => TauRule::Paper {
-                px_per_unit: self.px_per_unit,
-            },
-            other => {
-                return Err(CliError::input(format!(
-                    "--tau-rule {other}: expected default or paper"
-                )))
-            }
+        let mut p = match &self.params {
+            Some(path) => read_params(path)?,
+            None => PlanParams::default(),
         };
-        let scatter = match self.scatter.as_str() {
-            "perimeter" => ScatterKind::Perimeter,
-            "pairwise" => ScatterKind::PairwiseSum,
-            other => {
-                return Err(CliError::input(format!(
-                    "--scatter {other}: expected perimeter or pairwise"
-                )))
-            }
-        };
-        let mut p = PlanParams {
-            pivots: self.pivots,
-            min_fingers: self.min_fingers,
-            max_fingers: self.max_fingers,
-            solver,
-            seed: self.seed,
-            finger_radius: self.finger_radius,
-            tau,
-            scatter,
-            ..PlanParams::default()
-        };
-        if let Some(n) = self.ga_population {
-            p.ga.population = n;
+        if let Some(s) = &self.solver {
+            p.solver = SolverKind::parse(s).ok_or_else(|| {
+                CliError::input(format!(
+                    "--solver {s}: expected exhaustive, exact, ga or auto"
+                ))
+            })?;
         }
-        if let Some(n) = self.ga_generations {
-            p.ga.generations = n;
+        if let Some(rule) = &self.tau_rule {
+            p.tau = match rule.as_str() {
+                "default" => TauRule::default(),
+                "paper" => TauRule::Paper { px_per_unit: None },
+                other => {
+                    return Err(CliError::input(format!(
+                        "--tau-rule {other}: expected default or paper"
+                    )))
+                }
+            };
+        }
+        if let (Some(px), TauRule::Paper { px_per_unit }) = (self.px_per_unit, &mut p.tau) {
+            *px_per_unit = Some(px);
+        }
+        if let Some(s) = &self.scatter {
+            p.scatter = match s.as_str() {
+                "perimeter" => ScatterKind::Perimeter,
+                "pairwise" => ScatterKind::PairwiseSum,
+                other => {
+                    return Err(CliError::input(format!(
+                        "--scatter {other}: expected perimeter or pairwise"
+                    )))
+                }
+            };
+        }
+        let set = |target: &mut usize, v: Option<usize>| {
+            if let Some(v) = v {
+                *target = v;
+            }
+        };
+        set(&mut p.pivots, self.pivots);
+        set(&mut p.min_fingers, self.min_fingers);
+        set(&mut p.max_fingers, self.max_fingers);
+        set(&mut p.ga.population, self.ga_population);
+        set(&mut p.ga.generations, self.ga_generations);
+        if let Some(s) = self.seed {
+            p.seed = s;
+        }
+        if let Some(r) = self.finger_radius {
+            p.finger_radius = r;
         }
         Ok(p)
     }

@@ -11,6 +11,8 @@ mod common;
 mod export;
 mod plan;
 mod replay;
+mod resolution;
+mod table2;
 mod view;
 
 pub use common::{load_shape_arg, PlanFlags};
@@ -80,9 +82,9 @@ enum Command {
     /// Replay a plan in rapier: contract the fingers from ω·b outside.
     Replay(replay::ReplayArgs),
     /// The paper's Table 2: pass/fail per target and ω.
-    Table2(replay::Table2Args),
+    Table2(table2::Table2Args),
     /// Plan from masks rendered at several resolutions, replay on the true outline.
-    Resolution(replay::ResolutionArgs),
+    Resolution(resolution::ResolutionArgs),
     /// Regenerate the sample recordings of `recordings/` from `assets/`.
     ExportSamples(export::ExportArgs),
     /// Open the viewer, or render one frame to a PNG with `--screenshot`.
@@ -115,8 +117,8 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         Some(Command::Plan(a)) => plan::run(a, out),
         Some(Command::Bench(a)) => bench::run(a, out, err),
         Some(Command::Replay(a)) => replay::run_replay(a, out),
-        Some(Command::Table2(a)) => replay::run_table2(a, out, err),
-        Some(Command::Resolution(a)) => replay::run_resolution(a, out, err),
+        Some(Command::Table2(a)) => table2::run_table2(a, out, err),
+        Some(Command::Resolution(a)) => resolution::run_resolution(a, out, err),
         Some(Command::ExportSamples(a)) => export::run(a, out, err),
         Some(Command::View(a)) => view::run(a, out),
     };

@@ -1,14 +1,11 @@
-//! `caging replay`, `caging table2`, `caging resolution` (issue 5): the physics replay of
-//! `caging_planner::replay` from the command line.
+//! `caging replay` (issue 5): the physics replay of `caging_planner::replay` from the command
+//! line. `caging table2` and `caging resolution` live in `table2.rs` and `resolution.rs`.
 
 use super::common::{load_shape_arg, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::input::Shape;
-use caging_planner::plan::plan_with_recorder;
-use caging_planner::replay::experiment::{
-    resolution, table2, ResolutionParams, ResolutionRow, Table2Params, Table2Row,
-    Tally, PAPER_TABLE2,
-};
+use caging_planner::plan::{plan_with_recorder, PlanParams};
+use caging_planner::replay::experiment::Tally;
 use caging_planner::replay::{
     default_threads, parallel_map, replay, replay_setup, trial_seed, PerceptionError, ProbeParams,
     ReplayError, ReplayParams, ReplayResult, ReplaySetup,
@@ -18,7 +15,6 @@ use clap::Args;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// Arguments of `caging replay`.
 #[derive(Args, Debug)]
@@ -32,7 +28,7 @@ pub struct ReplayArgs {
     #[command(flatten)]
     pub flags: PlanFlags,
     /// Initial finger offset as a fraction of the breaking margin b (paper's ω, in [0, 1)).
-    #[arg(long, default_value_t = 0.125)]
+    #[arg(long, default_value_t = ReplayParams::default().omega)]
     pub omega: f64,
     /// Number of seeded trials (trial i uses seed trial_seed(--seed, i)).
     #[arg(long, default_value_t = 1)]
@@ -58,50 +54,7 @@ pub struct ReplayArgs {
     pub save: Option<PathBuf>,
 }
 
-/// Arguments of `caging table2`.
-#[derive(Args, Debug)]
-pub struct Table2Args {
-    /// Seeded disturbed trials per cell.
-    #[arg(long, default_value_t = 50)]
-    pub trials: usize,
-    /// Master seed.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Print `caging.table2/1` JSON.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// Arguments of `caging resolution`.
-#[derive(Args, Debug)]
-pub struct ResolutionArgs {
-    /// Shape file or built-in name (metric units: m, cm or mm).
-    #[arg(default_value = "polygon")]
-    pub shape: String,
-    /// Resolutions, pixels per centimetre, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "0.5,1,2,5,10")]
-    pub px_per_cm: Vec<f64>,
-    /// Trials per resolution (each at its own seeded sub-pixel offset).
-    #[arg(long, default_value_t = 20)]
-    pub trials: usize,
-    /// Initial finger offset as a fraction of the breaking margin (paper's ω).
-    #[arg(long, default_value_t = 0.125)]
-    pub omega: f64,
-    /// Master seed.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Print `caging.resolution/1` JSON.
-    #[arg(long)]
-    pub json: bool,
-}
-
-fn replay_error(e: ReplayError) -> CliError {
+pub(super) fn replay_error(e: ReplayError) -> CliError {
     match e {
         ReplayError::NoPlan => CliError {
             code: EXIT_NO_CAGE,
@@ -189,16 +142,16 @@ fn tally_text(t: &Tally) -> String {
     )
 }
 
-/// Runs `caging replay`.
-pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
-    let shape = load_shape_arg(&a.shape)?;
-    if a.trials == 0 {
-        return Err(CliError::input("--trials must be at least 1"));
-    }
-    let scale = caging_planner::replay::length_scale(&shape);
+/// The replay parameters the flags describe, for `shape` (its length scale applied).
+fn replay_params(
+    a: &ReplayArgs,
+    shape: &Shape,
+    plan_params: &PlanParams,
+) -> Result<ReplayParams, CliError> {
+    let scale = caging_planner::replay::length_scale(shape);
     let mut params = ReplayParams::default().scaled(scale);
-    if a.flags.finger_radius > 0.0 {
-        params.finger_radius = a.flags.finger_radius;
+    if plan_params.finger_radius > 0.0 {
+        params.finger_radius = plan_params.finger_radius;
     }
     params.omega = a.omega;
     if let Some(e) = &a.error {
@@ -211,28 +164,31 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
         params.contraction_speed = v;
     }
     params.validate().map_err(replay_error)?;
-    let mut plan_params = a.flags.to_params()?;
-    plan_params.finger_radius = params.finger_radius;
-    let threads = a.threads.unwrap_or_else(default_threads);
-    let seeds: Vec<u64> = (0..a.trials as u64)
-        .map(|i| trial_seed(a.flags.seed, i))
-        .collect();
+    Ok(params)
+}
+
+/// Plans and replays trial 0 with the recorder (so `--save` holds both), then the other trials
+/// in parallel without one.
+fn run_trials(
+    a: &ReplayArgs,
+    shape: &Shape,
+    plan_params: &PlanParams,
+    params: &ReplayParams,
+    seeds: &[u64],
+) -> Result<(ReplaySetup, Vec<ReplayResult>), CliError> {
     let (report, first) = with_recorder(a.save.as_ref(), "caging_replay", |rec| {
-        let report = plan_with_recorder(&shape, &plan_params, rec)
+        let report = plan_with_recorder(shape, plan_params, rec)
             .map_err(|e| CliError::input(format!("{}: {e}", a.shape)))?;
-        let first = replay(
-            &report,
-            &ReplayParams {
-                seed: seeds[0],
-                ..params.clone()
-            },
-            rec,
-        )
-        .map_err(replay_error)?;
+        let trial0 = ReplayParams {
+            seed: seeds[0],
+            ..params.clone()
+        };
+        let first = replay(&report, &trial0, rec).map_err(replay_error)?;
         Ok((report, first))
     })?;
     let setup = ReplaySetup::from_report(&report).map_err(replay_error)?;
-    let rest = parallel_map(a.trials - 1, threads, |i| {
+    let threads = a.threads.unwrap_or_else(default_threads);
+    let rest = parallel_map(seeds.len() - 1, threads, |i| {
         replay_setup(
             &setup,
             &ReplayParams {
@@ -247,32 +203,47 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
     for r in rest {
         results.push(r.map_err(replay_error)?);
     }
+    Ok((setup, results))
+}
+
+/// The `caging.replay/1` JSON.
+fn replay_json(
+    shape: &Shape,
+    setup: &ReplaySetup,
+    params: &ReplayParams,
+    seed: u64,
+    results: &[ReplayResult],
+    seeds: &[u64],
+) -> Value {
     let tally = tally_of(results.iter());
-    if a.json {
-        let v = json!({
-            "schema": "caging.replay/1",
-            "shape": {"name": shape.name(), "units": shape.units()},
-            "fingers": setup.fingers.len(),
-            "margin": setup.margin,
-            "params": {
-                "omega": params.omega,
-                "finger_radius": params.finger_radius,
-                "contraction_speed": params.contraction_speed,
-                "error": {"max_translation": params.error.max_translation, "max_rotation": params.error.max_rotation, "max_scale": params.error.max_scale},
-                "probes": {"hold": params.probes.hold_probes, "contract": params.probes.contract_probes},
-                "seed": a.flags.seed,
-            },
-            "trials": results.iter().zip(&seeds).map(|(r, &s)| trial_json(s, r)).collect::<Vec<_>>(),
-            "success_rate": tally.success_rate(),
-            "pass": tally.pass(),
-        });
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).map_err(CliError::failure)?
-        )?;
-        return Ok(EXIT_OK);
-    }
+    json!({
+        "schema": "caging.replay/1",
+        "shape": {"name": shape.name(), "units": shape.units()},
+        "fingers": setup.fingers.len(),
+        "margin": setup.margin,
+        "params": {
+            "omega": params.omega,
+            "finger_radius": params.finger_radius,
+            "contraction_speed": params.contraction_speed,
+            "error": {"max_translation": params.error.max_translation, "max_rotation": params.error.max_rotation, "max_scale": params.error.max_scale},
+            "probes": {"hold": params.probes.hold_probes, "contract": params.probes.contract_probes},
+            "seed": seed,
+        },
+        "trials": results.iter().zip(seeds).map(|(r, &s)| trial_json(s, r)).collect::<Vec<_>>(),
+        "success_rate": tally.success_rate(),
+        "pass": tally.pass(),
+    })
+}
+
+/// The replay as text: the setup, one verdict per trial, the tally.
+fn write_replay_text(
+    out: &mut dyn Write,
+    shape: &Shape,
+    setup: &ReplaySetup,
+    params: &ReplayParams,
+    results: &[ReplayResult],
+    seeds: &[u64],
+) -> std::io::Result<()> {
     let e = &params.error;
     writeln!(
         out,
@@ -295,233 +266,36 @@ pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
         params.probes.hold_probes,
         params.probes.contract_probes
     )?;
-    for (i, (r, s)) in results.iter().zip(&seeds).enumerate() {
-        writeln!(
-            out,
-            "trial {i} (seed {s}): {}",
-            caging_planner::replay::verdict_text(
-                r,
-                &ReplayParams {
-                    seed: *s,
-                    ..params.clone()
-                }
-            )
-        )?;
+    for (i, (r, s)) in results.iter().zip(seeds).enumerate() {
+        let trial = ReplayParams {
+            seed: *s,
+            ..params.clone()
+        };
+        let verdict = caging_planner::replay::verdict_text(r, &trial);
+        writeln!(out, "trial {i} (seed {s}): {verdict}")?;
     }
-    writeln!(out, "{}", tally_text(&tally))?;
-    Ok(EXIT_OK)
+    writeln!(out, "{}", tally_text(&tally_of(results.iter())))
 }
 
-fn omega_label(w: f64) -> String {
-    let inv = 1.0 / w;
-    if (inv - inv.round()).abs() < 1e-9 {
-        format!("ω=1/{}", inv.round())
-    } else {
-        format!("ω={w}")
-    }
-}
-
-/// The Table 2 text: ours beside the paper's.
-pub fn table2_text(rows: &[Table2Row], params: &Table2Params) -> String {
-    let e = &params.replay.error;
-    let p = &params.replay.probes;
-    let mut s = format!(
-        "Table 2: {} seeded disturbed trials per cell (perception error ≤ {} m, {:.1}°, {:.0} %; probes {} while holding + {} while contracting); finger radius {} m\n",
-        params.trials,
-        e.max_translation,
-        e.max_rotation.to_degrees(),
-        100.0 * e.max_scale,
-        p.hold_probes,
-        p.contract_probes,
-        params.replay.finger_radius
-    );
-    s.push_str(&format!("{:<12}{:>8}{:>9} ", "target", "fingers", "b (m)"));
-    for &w in &params.omegas {
-        s.push_str(&format!("{:>13}", omega_label(w)));
-    }
-    s.push('\n');
-    for row in rows {
-        s.push_str(&format!(
-            "{:<12}{:>8}{:>9.4} ",
-            row.target, row.fingers, row.margin
-        ));
-        for c in &row.cells {
-            let verdict = if c.tally.pass() { "Pass" } else { "Fail" };
-            s.push_str(&format!(
-                "{:>13}",
-                format!("{verdict} {:>3.0}%", 100.0 * c.tally.success_rate())
-            ));
-        }
-        s.push('\n');
-        if let Some((_, b, passes)) = PAPER_TABLE2.iter().find(|(t, _, _)| *t == row.target) {
-            s.push_str(&format!("{:<12}{:>8}{:>9.4} ", "  paper", "", b));
-            for &w in &params.omegas {
-                let k = caging_planner::replay::experiment::TABLE2_OMEGAS
-                    .iter()
-                    .position(|&o| (o - w).abs() < 1e-12);
-                let text = k.map_or("-", |k| if passes[k] { "Pass" } else { "Fail" });
-                s.push_str(&format!("{:>13}", format!("{text}     ")));
-            }
-            s.push('\n');
-        }
-    }
-    s
-}
-
-/// The `caging.table2/1` JSON.
-pub fn table2_json(rows: &[Table2Row]) -> Value {
-    json!({
-        "schema": "caging.table2/1",
-        "rows": rows.iter().map(|r| json!({
-            "target": r.target,
-            "margin": r.margin,
-            "cells": r.cells.iter().map(|c| json!({
-                "omega": c.omega,
-                "pass": c.tally.pass(),
-                "success_rate": c.tally.success_rate(),
-                "trials": c.tally.trials,
-            })).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-    })
-}
-
-/// Runs `caging table2`.
-pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
+/// Runs `caging replay`.
+pub fn run_replay(a: ReplayArgs, out: &mut dyn Write) -> CliResult {
+    let shape = load_shape_arg(&a.shape)?;
     if a.trials == 0 {
         return Err(CliError::input("--trials must be at least 1"));
     }
-    let params = Table2Params {
-        trials: a.trials,
-        seed: a.seed,
-        threads: a.threads.unwrap_or_else(default_threads),
-        ..Table2Params::default()
-    };
-    let t = Instant::now();
-    let rows = table2(&params).map_err(replay_error)?;
-    let cells: usize = rows.iter().map(|r| r.cells.len()).sum();
-    writeln!(
-        err,
-        "table2: {} trials in {:.2} s on {} threads",
-        cells * a.trials,
-        t.elapsed().as_secs_f64(),
-        params.threads
-    )?;
+    let mut plan_params = a.flags.to_params()?;
+    let params = replay_params(&a, &shape, &plan_params)?;
+    plan_params.finger_radius = params.finger_radius;
+    let seeds: Vec<u64> = (0..a.trials as u64)
+        .map(|i| trial_seed(plan_params.seed, i))
+        .collect();
+    let (setup, results) = run_trials(&a, &shape, &plan_params, &params, &seeds)?;
     if a.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&table2_json(&rows)).map_err(CliError::failure)?
-        )?;
+        let v = replay_json(&shape, &setup, &params, plan_params.seed, &results, &seeds);
+        let text = serde_json::to_string_pretty(&v).map_err(CliError::failure)?;
+        writeln!(out, "{text}")?;
     } else {
-        write!(out, "{}", table2_text(&rows, &params))?;
-    }
-    Ok(EXIT_OK)
-}
-
-fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionParams) -> String {
-    let per_cm = shape.units().per_cm().unwrap_or(1.0);
-    let outer = shape.outer_polygon(8);
-    let width = outer.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
-        - outer.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
-    let mut s = format!(
-        "resolution: {} ({:.1} cm wide), {} trials per resolution at seeded sub-pixel offsets; plan on the traced mask, replay on the true outline (ω = {}, probes {} + {}, finger radius {} {})\n",
-        shape.name(),
-        width / per_cm,
-        params.trials,
-        params.replay.omega,
-        params.replay.probes.hold_probes,
-        params.replay.probes.contract_probes,
-        params.replay.finger_radius,
-        shape.units()
-    );
-    s.push_str(&format!(
-        "{:>7}{:>11}{:>12}{:>12}{:>9}{:>10}{:>13}{:>9}{:>9}\n",
-        "px/cm",
-        "px across",
-        "boundary",
-        "mean b",
-        "planned",
-        "success",
-        "immobilised",
-        "stalled",
-        "escaped"
-    ));
-    for r in rows {
-        let t = &r.tally;
-        s.push_str(&format!(
-            "{:>7}{:>11.1}{:>12.1}{:>12.5}{:>9}{:>9.0}%{:>13}{:>9}{:>9}\n",
-            r.px_per_cm,
-            width / per_cm * r.px_per_cm,
-            r.boundary_points,
-            r.mean_margin,
-            format!("{}/{}", t.trials - t.unplanned, t.trials),
-            100.0 * t.success_rate(),
-            t.immobilised,
-            t.stalled,
-            t.escaped
-        ));
-    }
-    s
-}
-
-/// Runs `caging resolution`.
-pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
-    let shape = load_shape_arg(&a.shape)?;
-    let Some(per_cm) = shape.units().per_cm() else {
-        return Err(CliError::input(format!(
-            "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            a.shape, shape.units()
-        )));
-    };
-    if a.trials == 0 || a.px_per_cm.is_empty() {
-        return Err(CliError::input(
-            "--trials and --px-per-cm must not be empty",
-        ));
-    }
-    let replay = ReplayParams {
-        omega: a.omega,
-        ..ReplayParams::default().scaled(per_cm / 0.01)
-    };
-    let params = ResolutionParams {
-        px_per_cm: a.px_per_cm.clone(),
-        trials: a.trials,
-        replay,
-        seed: a.seed,
-        threads: a.threads.unwrap_or_else(default_threads),
-        ..ResolutionParams::default()
-    };
-    let t = Instant::now();
-    let rows = resolution(&shape, &params).map_err(replay_error)?;
-    writeln!(
-        err,
-        "resolution: {} trials in {:.2} s",
-        rows.len() * a.trials,
-        t.elapsed().as_secs_f64()
-    )?;
-    if a.json {
-        let v = json!({
-            "schema": "caging.resolution/1",
-            "shape": {"name": shape.name(), "units": shape.units()},
-            "omega": a.omega,
-            "rows": rows.iter().map(|r| json!({
-                "px_per_cm": r.px_per_cm,
-                "boundary_points": r.boundary_points,
-                "mean_margin": r.mean_margin,
-                "trials": r.tally.trials,
-                "planned": r.tally.trials - r.tally.unplanned,
-                "success_rate": r.tally.success_rate(),
-                "immobilised": r.tally.immobilised,
-                "stalled": r.tally.stalled,
-                "escaped": r.tally.escaped,
-            })).collect::<Vec<_>>(),
-        });
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).map_err(CliError::failure)?
-        )?;
-    } else {
-        write!(out, "{}", resolution_text(&shape, &rows, &params))?;
+        write_replay_text(out, &shape, &setup, &params, &results, &seeds)?;
     }
     Ok(EXIT_OK)
 }

@@ -77,7 +77,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
         writeln!(err, "caging: no display (DISPLAY/WAYLAND_DISPLAY unset): planning the default shape headless; `caging view --screenshot F.png` renders the viewer")?;
         let args = super::plan::PlanArgs {
             shape: "polygon".into(),
-            flags: default_flags(),
+            flags: super::common::PlanFlags::default(),
             json: false,
             save: None,
         };
@@ -85,14 +85,4 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     }
     crate::viewer::open(None).map_err(CliError::failure)?;
     Ok(EXIT_OK)
-}
-
-fn default_flags() -> super::common::PlanFlags {
-    use clap::Parser;
-    #[derive(Parser)]
-    struct Defaults {
-        #[command(flatten)]
-        flags: super::common::PlanFlags,
-    }
-    Defaults::parse_from(["caging"]).flags
 }

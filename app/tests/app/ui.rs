@@ -226,9 +226,7 @@ fn clicking_a_candidate_row_shows_that_set() {
 fn the_file_dialog_opens_a_typed_path() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/rectangle.json");
-    if !path.exists() {
-        return; // the assets are the lead's; the built-in list is tested elsewhere
-    }
+    assert!(path.exists(), "{}: the asset is in the repository", path.display());
     let mut h = harness(ViewStage::Plan, false);
     h.get_by_label("Open file…").click();
     h.run_steps(4); // a new window is laid out invisibly on its first frame

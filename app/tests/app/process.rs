@@ -1,0 +1,129 @@
+//! The `caging` binary as a process (the one cargo built for this package): real exit codes,
+//! stderr, environment variables, and files left behind by a killed run.
+
+use crate::rrd::Recording;
+use crate::TempDir;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// What one run of the process produced.
+struct Output {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn cli_process(args: &[&str], env: &[(&str, &str)]) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_caging"));
+    cmd.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd
+}
+
+fn run_process(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let out = cli_process(args, env).output().expect("spawn caging");
+    Output {
+        code: out.status.code().expect("exited normally"),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+#[test]
+fn process_exit_codes_and_recordings_despite_rerun_off() {
+    let dir = TempDir::new("process");
+    let file = dir.join("p.rrd");
+    let save = file.to_str().unwrap();
+    let missing = dir.join("missing.json");
+    let out = run_process(&["plan", missing.to_str().unwrap(), "--save", save], &[]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("missing.json"),
+        "the error names the file: {}",
+        out.stderr
+    );
+    assert!(dir.files().is_empty(), "bad input: no file");
+    // `RERUN=off` disables Rerun's default sinks; an explicit --save must still be written.
+    let out = run_process(&["plan", "rectangle", "--save", save], &[("RERUN", "off")]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(dir.files(), ["p.rrd"]);
+    let rec = Recording::read(&file).unwrap();
+    assert!(rec.entities().contains("plan/fingers"));
+    assert!(
+        rec.blueprint_views.is_empty(),
+        "Rerun 0.36.3 cannot build a blueprint under RERUN=off"
+    );
+    // A valid input without a cage: exit 3, and the recording explains it.
+    let no_cage = dir.join("no_cage.rrd");
+    let out = run_process(
+        &[
+            "plan",
+            "rectangle",
+            "--max-fingers",
+            "3",
+            "--save",
+            no_cage.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(out.code, 3, "{}", out.stderr);
+    let rec = Recording::read(&no_cage).unwrap();
+    let summary = rec.only("plan/summary").texts("TextDocument:text").concat();
+    assert!(summary.contains("No cage"), "{summary}");
+    assert!(
+        !rec.entities().contains("plan/fingers") && !rec.entities().contains("margin/segments")
+    );
+    assert!(
+        rec.blueprint_views.contains(&"2D".to_string()),
+        "default blueprint"
+    );
+}
+
+#[test]
+fn a_killed_run_never_leaves_a_file_under_the_final_name() {
+    let dir = TempDir::new("killed");
+    let file = dir.join("slow.rrd");
+    // A GA whose phases never stop by themselves (a billion generations, no stagnation stop):
+    // the run cannot finish before it is killed.
+    let params = dir.join("endless.json");
+    std::fs::write(
+        &params,
+        r#"{"solver": "ga", "ga": {"generations": 1000000000, "stagnation": 1000000000}}"#,
+    )
+    .unwrap();
+    let args = [
+        "plan",
+        "polygon",
+        "--params",
+        params.to_str().unwrap(),
+        "--save",
+        file.to_str().unwrap(),
+    ];
+    let mut child = cli_process(&args, &[]).spawn().expect("spawn caging");
+    let start = Instant::now();
+    let temp_seen = loop {
+        let temp = dir.files().into_iter().any(|f| f.ends_with(".rrd.tmp"));
+        if temp || start.elapsed() > Duration::from_secs(120) || child.try_wait().unwrap().is_some()
+        {
+            break temp;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    assert!(temp_seen, "the run writes to a temporary file first");
+    // Let it write generations for a while, then kill it mid-run.
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the endless run is still running when it is killed"
+    );
+    child.kill().expect("kill the run");
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), None, "ended by the signal, not by itself");
+    assert!(
+        !file.exists(),
+        "killed mid-run: nothing under the final name ({:?})",
+        dir.files()
+    );
+}
