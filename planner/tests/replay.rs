@@ -545,14 +545,15 @@ fn the_square_at_omega_one_half_is_caged_in_translation_but_not_in_rotation() {
     assert!(turned.shifted_fingers.is_empty());
     let straight = replay_with_disturbance(&setup, &params, &push(0.0), &mut ()).unwrap();
     assert!(!straight.outcome.escaped(), "{}", straight.outcome);
-    // At ω = 1/4 the turned square does not even fit between the fingers' start positions.
+    // At ω = 1/4 the turned square does not even fit between the fingers' start positions: the
+    // same turned push that escapes at ω = 1/2 is held.
     let tight = replay_with_disturbance(
         &setup,
         &ReplayParams {
             omega: 0.25,
             ..params
         },
-        &push(0.0),
+        &push(std::f64::consts::FRAC_PI_4),
         &mut (),
     )
     .unwrap();

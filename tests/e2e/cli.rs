@@ -161,7 +161,19 @@ fn plan_json_follows_the_contract() {
     }
     let attempts = v["attempts"].as_array().unwrap();
     assert_eq!(attempts.last().unwrap()["accepted"], true);
-    assert!(v["timing_ms"]["total"].as_f64().unwrap() >= 0.0);
+    // Timings: the stages ran (the search and the C-space take measurable time), and they add
+    // up to no more than the whole pipeline.
+    let t = &v["timing_ms"];
+    let total = t["total"].as_f64().unwrap();
+    let stages: Vec<f64> = ["boundary", "convexify", "pivots", "cspace", "search"]
+        .iter()
+        .map(|k| t[*k].as_f64().unwrap_or_else(|| panic!("timing_ms.{k}")))
+        .collect();
+    assert!(stages.iter().all(|&x| x >= 0.0), "{t}");
+    assert!(t["search"].as_f64().unwrap() > 0.0, "the search took time: {t}");
+    assert!(t["cspace"].as_f64().unwrap() > 0.0, "the C-space took time: {t}");
+    let sum: f64 = stages.iter().sum();
+    assert!(total > 0.0 && sum <= total * (1.0 + 1e-9), "stages {sum} ms > total {total} ms");
     assert!(v["hull"].as_array().unwrap().len() >= 3);
 }
 
@@ -184,24 +196,44 @@ fn no_cage_is_exit_code_3_with_a_null_result() {
         .contains("does not exceed"));
 }
 
+/// The stored baseline of `planner/tests/golden` (plans of every asset, written before the
+/// refactor of issue 13): what each asset must give under the default parameters.
+fn golden_defaults() -> serde_json::Map<String, serde_json::Value> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../planner/tests/golden/plans.json");
+    let text = std::fs::read_to_string(&path).expect("the golden baseline is in the repository");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("golden JSON");
+    v["default"].as_object().expect("default parameter set").clone()
+}
+
 #[test]
 fn every_asset_plans_and_masks_are_read() {
+    let golden = golden_defaults();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    let mut checked = 0;
     for sub in ["shapes", "shape-structure", "masks"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
             let p = e.path();
             if !matches!(p.extension().and_then(|x| x.to_str()), Some("json" | "png")) {
                 continue;
             }
-            let (code, out, err) = run(&["plan", p.to_str().unwrap()]);
-            assert!(
-                code == 0 || code == 3,
-                "{}: exit {code}: {err}",
-                p.display()
-            );
-            assert!(out.contains("pivots"), "{out}");
+            let key = format!("assets/{sub}/{}", p.file_name().unwrap().to_string_lossy());
+            let expected = golden
+                .get(&key)
+                .unwrap_or_else(|| panic!("{key}: not in the golden baseline"));
+            let caged = expected["no_cage"].is_null();
+            let (code, out, err) = run(&["plan", p.to_str().unwrap(), "--json"]);
+            assert_eq!(code, if caged { 0 } else { 3 }, "{key}: exit code: {err}");
+            let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+            if caged {
+                let (got, want) = (&v["result"]["margin"], &expected["result"]["margin"]);
+                assert_eq!(got.as_f64(), want.as_f64(), "{key}: margin");
+            } else {
+                assert!(v["result"].is_null(), "{key}: no cage, null result");
+            }
+            checked += 1;
         }
     }
+    assert_eq!(checked, golden.keys().filter(|k| k.starts_with("assets/")).count());
 }
 
 #[test]
@@ -236,4 +268,63 @@ fn exact_equals_exhaustive_on_every_asset_for_3_and_4_fingers() {
         }
     }
     assert!(checked >= 2 * 30, "{checked}");
+}
+
+#[test]
+fn params_file_sets_the_plan_and_flags_override_it() {
+    let dir = scratch("params");
+    let file = dir.join("p.json");
+    std::fs::write(&file, r#"{"pivots": 36, "max_fingers": 5, "seed": 9}"#).unwrap();
+    let f = file.to_str().unwrap();
+    let (code, out, err) = run(&["plan", "polygon", "--params", f, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["params"]["pivots"], 36, "from the file");
+    assert_eq!(v["params"]["max_fingers"], 5, "from the file");
+    assert_eq!(v["params"]["seed"], 9, "from the file");
+    assert_eq!(v["params"]["min_fingers"], 3, "missing keys keep their defaults");
+    let (code, out, err) = run(&["plan", "polygon", "--params", f, "--pivots", "40", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["params"]["pivots"], 40, "the flag overrides the file");
+    assert_eq!(v["params"]["max_fingers"], 5, "the rest of the file stays");
+    // The file the viewer or a user saves: `PlanParams` itself round-trips.
+    let full = dir.join("full.json");
+    let params = caging_planner::plan::PlanParams {
+        pivots: 30,
+        ..Default::default()
+    };
+    std::fs::write(&full, serde_json::to_string(&params).unwrap()).unwrap();
+    let (code, out, _) = run(&["plan", "polygon", "--params", full.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["params"]["pivots"], 30);
+    // Bad files: exit 2, one line naming the file, no recording.
+    let save = dir.join("out.rrd");
+    for (name, text) in [
+        ("broken.json", "{\"pivots\": "),
+        ("typed.json", "{\"pivots\": \"many\"}"),
+        ("invalid.json", "{\"pivots\": 1}"),
+    ] {
+        let bad = dir.join(name);
+        std::fs::write(&bad, text).unwrap();
+        let (code, _, err) = run(&[
+            "plan",
+            "polygon",
+            "--params",
+            bad.to_str().unwrap(),
+            "--save",
+            save.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: one line: {err}");
+        if name != "invalid.json" {
+            assert!(err.contains(name), "{name}: the error names the file: {err}");
+        }
+        assert!(!save.exists(), "{name}: no recording");
+    }
+    let missing = dir.join("missing.json");
+    let (code, _, err) = run(&["plan", "polygon", "--params", missing.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("missing.json"), "{err}");
 }

@@ -125,7 +125,7 @@ impl ViewerApp {
     fn replan(&mut self, ctx: Option<&egui::Context>) {
         self.dirty = false;
         self.serial += 1;
-        let params = self.settings.params.to_params();
+        let params = self.settings.params.clone();
         if let Some((_, job)) = self.job.take() {
             job.cancel();
         }
@@ -171,7 +171,7 @@ impl ViewerApp {
     fn run_replay(&mut self, ctx: Option<&egui::Context>) {
         let (shape, params, controls) = (
             self.session.shape.clone(),
-            self.settings.params.to_params(),
+            self.settings.params.clone(),
             self.settings.replay.clone(),
         );
         self.session.replay = None;
@@ -342,7 +342,7 @@ impl ViewerApp {
             },
             ExportKind::Recording => export::export_recording(
                 &self.session.shape,
-                &self.settings.params.to_params(),
+                &self.settings.params.clone(),
                 &path,
             ),
             ExportKind::CanvasPng => return self.export_png(path, ctx),
@@ -378,7 +378,7 @@ impl ViewerApp {
         ));
         match export::export_recording(
             &self.session.shape,
-            &self.settings.params.to_params(),
+            &self.settings.params.clone(),
             &path,
         ) {
             Ok(()) => match std::process::Command::new(&rerun).arg(&path).spawn() {
@@ -512,7 +512,7 @@ impl ViewerApp {
                     panels::shapes_panel(ui, &self.session.source, &mut commands);
                     ui.separator();
                     if panels::params_panel(ui, &mut self.settings) {
-                        if is_quick(&self.settings.params.to_params()) {
+                        if is_quick(&self.settings.params.clone()) {
                             commands.push(Command::Replan);
                         } else {
                             self.dirty = true;

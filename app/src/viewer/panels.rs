@@ -6,9 +6,10 @@ use super::session::{shape_list, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use caging_planner::kernel::Vec2;
-use caging_planner::margin::ScatterKind;
+use caging_planner::plan::PlanParams;
 use caging_planner::search::SolverKind;
 use caging_planner::tau::TauRule;
+use caging_planner::tunables::{Choice, Tunable, TunableValue};
 use egui::{DragValue, Ui};
 use std::path::PathBuf;
 
@@ -119,147 +120,114 @@ pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Comma
     ui.small("or drop a .json outline or .png mask on the window");
 }
 
-/// The planner's parameters ([`caging_planner::plan::PlanParams`]); returns whether any changed.
+/// Sensor resolution a user starts from when switching the paper's τ rule from "from the
+/// units" to an explicit value (pixels per shape unit; the Table 2 camera's, 525 px per metre
+/// at 1 m).
+const START_PX_PER_UNIT: f64 = 525.0;
+
+/// The planner's parameters, generated from [`PlanParams::tunables`]: one widget per tunable,
+/// grouped as the planner groups them, each limited to the range validation accepts, with the
+/// tunable's documentation as its hover text. Returns whether any changed.
 pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     let p = &mut settings.params;
     let before = p.clone();
     ui.heading("Parameters");
-    egui::Grid::new("params").num_columns(2).show(ui, |ui| {
-        let l = ui.label("pivots N");
-        ui.add(DragValue::new(&mut p.pivots).range(3..=20_000).speed(1))
-            .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("min fingers");
-        ui.add(DragValue::new(&mut p.min_fingers).range(3..=6))
-            .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("max fingers");
-        ui.add(DragValue::new(&mut p.max_fingers).range(3..=6))
-            .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("finger radius");
-        ui.add(
-            DragValue::new(&mut p.finger_radius)
-                .range(0.0..=f64::MAX)
-                .speed(0.0005)
-                .max_decimals(5),
-        )
-        .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("solver");
-        egui::ComboBox::from_id_salt("solver")
-            .selected_text(p.solver.name())
-            .show_ui(ui, |ui| {
-                for k in [
-                    SolverKind::Auto,
-                    SolverKind::Exact,
-                    SolverKind::Exhaustive,
-                    SolverKind::Ga,
-                ] {
-                    ui.selectable_value(&mut p.solver, k, k.name());
-                }
-            })
-            .response
-            .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("scatter");
-        egui::ComboBox::from_id_salt("scatter")
-            .selected_text(match p.scatter {
-                ScatterKind::Perimeter => "perimeter",
-                ScatterKind::PairwiseSum => "pairwise sum",
-            })
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut p.scatter, ScatterKind::Perimeter, "perimeter");
-                ui.selectable_value(&mut p.scatter, ScatterKind::PairwiseSum, "pairwise sum");
-            })
-            .response
-            .labelled_by(l.id);
-        ui.end_row();
-        let l = ui.label("seed");
-        ui.add(DragValue::new(&mut p.seed)).labelled_by(l.id);
-        ui.end_row();
-    });
+    let ga_runs = p.solver.resolve(p.pivots) == SolverKind::Ga;
     tau_rule(ui, &mut p.tau);
-    if p.solver.resolve(p.pivots) == SolverKind::Ga {
-        egui::CollapsingHeader::new("GA")
-            .default_open(true)
+    let mut groups: Vec<(&'static str, Vec<Tunable<'_>>)> = Vec::new();
+    for t in p.tunables() {
+        match groups.last_mut() {
+            Some((g, list)) if *g == t.group => list.push(t),
+            _ => groups.push((t.group, vec![t])),
+        }
+    }
+    for (group, list) in groups {
+        let open = group == "plan" || group == "τ" || (group == "GA" && ga_runs);
+        egui::CollapsingHeader::new(group)
+            .default_open(open)
             .show(ui, |ui| {
-                egui::Grid::new("ga").num_columns(2).show(ui, |ui| {
-                    let l = ui.label("population");
-                    ui.add(DragValue::new(&mut p.ga_population).range(4..=10_000))
-                        .labelled_by(l.id);
-                    ui.end_row();
-                    let l = ui.label("generations");
-                    ui.add(DragValue::new(&mut p.ga_generations).range(1..=100_000))
-                        .labelled_by(l.id);
-                    ui.end_row();
-                    let l = ui.label("stagnation");
-                    ui.add(DragValue::new(&mut p.ga_stagnation).range(1..=100_000))
-                        .labelled_by(l.id);
-                    ui.end_row();
-                    let l = ui.label("crossover rate");
-                    ui.add(
-                        DragValue::new(&mut p.ga_crossover_rate)
-                            .range(0.0..=1.0)
-                            .speed(0.01),
-                    )
-                    .labelled_by(l.id);
-                    ui.end_row();
-                    let l = ui.label("mutation rate");
-                    ui.add(
-                        DragValue::new(&mut p.ga_mutation_rate)
-                            .range(0.0..=1.0)
-                            .speed(0.01),
-                    )
-                    .labelled_by(l.id);
-                    ui.end_row();
-                });
+                egui::Grid::new(("params", group))
+                    .num_columns(2)
+                    .show(ui, |ui| {
+                        for t in list {
+                            tunable_row(ui, t);
+                            ui.end_row();
+                        }
+                    });
             });
     }
     if ui.button("Defaults").clicked() {
-        *p = Default::default();
+        *p = PlanParams::default();
     }
     *p != before
 }
 
-fn tau_rule(ui: &mut Ui, tau: &mut TauRule) {
-    let paper = matches!(tau, TauRule::Paper { .. });
-    ui.horizontal(|ui| {
-        ui.label("τ rule");
-        if ui.selectable_label(!paper, "default").clicked() && paper {
-            *tau = TauRule::default();
+/// One parameter: its name (hover: its documentation) and a widget bounded by its range.
+fn tunable_row(ui: &mut Ui, t: Tunable<'_>) {
+    let l = ui.label(t.name).on_hover_text(t.doc);
+    let r = match t.value {
+        TunableValue::Count { value, min, max } => {
+            ui.add(DragValue::new(value).range(min..=max).speed(1))
         }
-        if ui.selectable_label(paper, "paper").clicked() && !paper {
-            *tau = TauRule::Paper { px_per_unit: None };
+        TunableValue::Real { value, min, max } => {
+            let speed = if max.is_finite() {
+                (max - min) / 200.0
+            } else {
+                (value.abs() * 0.01).max(1e-4)
+            };
+            ui.add(
+                DragValue::new(value)
+                    .range(min..=max)
+                    .speed(speed)
+                    .max_decimals(6),
+            )
         }
-    });
-    match tau {
-        TauRule::Relative {
-            alpha,
-            min_fraction,
-        } => {
-            ui.horizontal(|ui| {
-                let l = ui.label("α");
-                ui.add(DragValue::new(alpha).range(0.0..=0.99).speed(0.01))
-                    .labelled_by(l.id);
-                let l = ui.label("min fraction");
-                ui.add(DragValue::new(min_fraction).range(0.0..=1.0).speed(0.001))
-                    .labelled_by(l.id);
-            });
-        }
-        TauRule::Paper { px_per_unit } => {
-            let mut custom = px_per_unit.is_some();
-            ui.horizontal(|ui| {
-                let l = ui.checkbox(&mut custom, "px per unit");
-                if custom {
-                    let v = px_per_unit.get_or_insert(525.0);
-                    ui.add(DragValue::new(v).range(1e-6..=1e9))
-                        .labelled_by(l.id);
-                } else {
-                    *px_per_unit = None;
-                    ui.weak("(from the units)");
+        TunableValue::Seed(value) => ui.add(DragValue::new(value)),
+        TunableValue::Choice(c) => choice(ui, t.name, c),
+    };
+    r.on_hover_text(t.doc).labelled_by(l.id);
+}
+
+/// A combo box over a [`Choice`]'s options.
+fn choice(ui: &mut Ui, id: &str, c: &mut dyn Choice) -> egui::Response {
+    let options = c.options();
+    let selected = c.selected();
+    let mut pick = None;
+    let r = egui::ComboBox::from_id_salt(id)
+        .selected_text(options.get(selected).copied().unwrap_or(""))
+        .show_ui(ui, |ui| {
+            for (i, o) in options.iter().enumerate() {
+                if ui.selectable_label(i == selected, *o).clicked() {
+                    pick = Some(i);
                 }
-            });
+            }
+        })
+        .response;
+    if let Some(i) = pick {
+        c.select(i);
+    }
+    r
+}
+
+/// The τ rule (a [`Choice`] edited before the tunables are listed: switching it changes the
+/// numbers listed), and for the paper's rule whether the resolution comes from the units.
+fn tau_rule(ui: &mut Ui, tau: &mut TauRule) {
+    ui.horizontal(|ui| {
+        let l = ui.label("τ rule");
+        choice(ui, "tau_rule", tau).labelled_by(l.id);
+    });
+    if let TauRule::Paper { px_per_unit } = tau {
+        let mut custom = px_per_unit.is_some();
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut custom, "explicit px per unit");
+            if !custom {
+                ui.weak("(from the units)");
+            }
+        });
+        match (custom, px_per_unit.is_some()) {
+            (true, false) => *px_per_unit = Some(START_PX_PER_UNIT),
+            (false, true) => *px_per_unit = None,
+            _ => {}
         }
     }
 }

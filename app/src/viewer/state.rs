@@ -3,10 +3,7 @@
 
 use super::session::ShapeSource;
 use super::stepper::ViewStage;
-use caging_planner::margin::ScatterKind;
 use caging_planner::plan::PlanParams;
-use caging_planner::search::SolverKind;
-use caging_planner::tau::TauRule;
 use serde::{Deserialize, Serialize};
 
 /// Which canvas layers are drawn (a layer also waits for the stage that introduces it).
@@ -78,80 +75,13 @@ impl Layers {
     }
 }
 
-/// The planner parameters as persisted (mirrors [`PlanParams`], which is not serde).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct SavedParams {
-    pub pivots: usize,
-    pub min_fingers: usize,
-    pub max_fingers: usize,
-    pub solver: SolverKind,
-    pub seed: u64,
-    pub finger_radius: f64,
-    pub tau: TauRule,
-    pub scatter: ScatterKind,
-    pub ga_population: usize,
-    pub ga_generations: usize,
-    pub ga_stagnation: usize,
-    pub ga_crossover_rate: f64,
-    pub ga_mutation_rate: f64,
-}
-
-impl Default for SavedParams {
-    fn default() -> Self {
-        Self::from(&PlanParams::default())
-    }
-}
-
-impl From<&PlanParams> for SavedParams {
-    fn from(p: &PlanParams) -> Self {
-        Self {
-            pivots: p.pivots,
-            min_fingers: p.min_fingers,
-            max_fingers: p.max_fingers,
-            solver: p.solver,
-            seed: p.seed,
-            finger_radius: p.finger_radius,
-            tau: p.tau.clone(),
-            scatter: p.scatter,
-            ga_population: p.ga.population,
-            ga_generations: p.ga.generations,
-            ga_stagnation: p.ga.stagnation,
-            ga_crossover_rate: p.ga.crossover_rate,
-            ga_mutation_rate: p.ga.mutation_rate,
-        }
-    }
-}
-
-impl SavedParams {
-    /// The planner parameters (everything not saved takes its default).
-    pub fn to_params(&self) -> PlanParams {
-        let mut p = PlanParams {
-            pivots: self.pivots,
-            min_fingers: self.min_fingers,
-            max_fingers: self.max_fingers,
-            solver: self.solver,
-            seed: self.seed,
-            finger_radius: self.finger_radius,
-            tau: self.tau.clone(),
-            scatter: self.scatter,
-            ..PlanParams::default()
-        };
-        p.ga.population = self.ga_population;
-        p.ga.generations = self.ga_generations;
-        p.ga.stagnation = self.ga_stagnation;
-        p.ga.crossover_rate = self.ga_crossover_rate;
-        p.ga.mutation_rate = self.ga_mutation_rate;
-        p
-    }
-}
-
 /// Everything the viewer remembers between runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Settings {
-    /// Planner parameters.
-    pub params: SavedParams,
+    /// Planner parameters: [`PlanParams`] itself, every field persisted (missing ones at their
+    /// defaults).
+    pub params: PlanParams,
     /// Layer toggles.
     pub layers: Layers,
     /// The stage shown.
@@ -171,7 +101,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            params: SavedParams::default(),
+            params: PlanParams::default(),
             layers: Layers::default(),
             stage: ViewStage::Plan,
             shape: ShapeSource::Builtin("polygon".into()),
@@ -186,6 +116,7 @@ impl Default for Settings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use caging_planner::tau::TauRule;
 
     #[test]
     fn settings_round_trip_through_storage_json() {
@@ -197,12 +128,14 @@ mod tests {
         s.params.tau = TauRule::Paper {
             px_per_unit: Some(300.0),
         };
+        s.params.ga.seed_jitter = 0.3;
+        s.params.boundary.k1 += 1;
         s.layers.normals = false;
         let text = serde_json::to_string(&s).unwrap();
         assert_eq!(serde_json::from_str::<Settings>(&text).unwrap(), s);
         // Older or partial settings fall back to defaults field by field.
         let partial: Settings = serde_json::from_str(r#"{"stage": "Hull"}"#).unwrap();
         assert_eq!(partial.stage, ViewStage::Hull);
-        assert_eq!(partial.params.to_params(), PlanParams::default());
+        assert_eq!(partial.params, PlanParams::default());
     }
 }
