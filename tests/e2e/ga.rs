@@ -1,6 +1,7 @@
 //! A GA plan's recording: one row per generation, the best margin never falls.
 
 use super::*;
+use crate::layout::check_plan;
 
 /// Collects the GA generations the planner reports.
 #[derive(Default)]
@@ -120,7 +121,7 @@ fn ga_recording_has_one_row_per_generation_and_monotone_best_margin() {
     }
 }
 
-fn best_margin_is_monotone(rec: &Recording, name: &str) {
+pub(crate) fn best_margin_is_monotone(rec: &Recording, name: &str) {
     let fingers = by_generation(rec, "search/fingers");
     let mut last: BTreeMap<u64, f64> = BTreeMap::new();
     for (i, row) in by_generation(rec, "search/best_margin") {

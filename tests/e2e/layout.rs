@@ -78,7 +78,7 @@ fn check_static(rec: &Recording, json: &Value, shape: &str) {
     );
 }
 
-fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radius: f64) {
+pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radius: f64) {
     let plan_stage = Stage::Plan.index();
     let result = &json["result"];
     let fingers = result["fingers"].as_array().unwrap();

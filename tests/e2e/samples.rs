@@ -1,6 +1,7 @@
 //! `caging export-samples` and the committed samples of `recordings/`.
 
 use super::*;
+use crate::ga::best_margin_is_monotone;
 
 #[test]
 fn export_samples_writes_small_readable_recordings() {

@@ -7,7 +7,7 @@ use super::file_dialog::FileDialog;
 use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
 use super::replay::{self, ReplayRun};
-use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
+use super::session::{analyse, analyse_cancellable, is_quick, Analysis, Session, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
@@ -135,8 +135,8 @@ impl ViewerApp {
                 let total = params.ga.generations
                     * 2
                     * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
-                let job = Job::spawn("planning", total, ctx, move |tick| {
-                    analyse(&shape, &params, Some(tick))
+                let job = Job::spawn("planning", total, ctx, move |tick, cancel| {
+                    analyse_cancellable(&shape, &params, Some(tick), cancel)
                 });
                 self.job = Some((self.serial, job));
             }
@@ -178,7 +178,7 @@ impl ViewerApp {
         self.replay_playing = false;
         match ctx {
             Some(ctx) => {
-                let job = Job::spawn("replaying", 0, ctx, move |_tick| {
+                let job = Job::spawn("replaying", 0, ctx, move |_tick, _cancel| {
                     replay::run(&shape, &params, &controls)
                 });
                 self.replay_job = Some((self.serial, job));

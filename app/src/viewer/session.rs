@@ -9,7 +9,7 @@ use caging_planner::plan::{plan_with_recorder, PlanParams, PlanReport};
 use caging_planner::recorder::Recorder;
 use caging_planner::search::exhaustive::candidates;
 use caging_planner::search::ga::GenerationReport;
-use caging_planner::search::{MinScatter, SolverKind};
+use caging_planner::search::{CancelFlag, MinScatter, SolverKind};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -90,6 +90,8 @@ pub struct GenerationCollector {
     pub generations: Vec<GenerationReport>,
     /// Called with the count so far (progress of a background job).
     pub on_generation: Option<Box<dyn Fn(usize) + Send>>,
+    /// Set by the viewer's Esc: the planner's searches poll it and stop.
+    pub cancel: CancelFlag,
 }
 
 impl caging_planner::search::SearchObserver for GenerationCollector {
@@ -98,6 +100,10 @@ impl caging_planner::search::SearchObserver for GenerationCollector {
         if let Some(f) = &self.on_generation {
             f(self.generations.len());
         }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.is_cancelled()
     }
 }
 
@@ -128,9 +134,20 @@ pub fn analyse(
     params: &PlanParams,
     on_generation: Option<Box<dyn Fn(usize) + Send>>,
 ) -> Result<Analysis, String> {
+    analyse_cancellable(shape, params, on_generation, CancelFlag::default())
+}
+
+/// [`analyse`], stopped (with the planner's "cancelled" error) once `cancel` is set.
+pub fn analyse_cancellable(
+    shape: &Shape,
+    params: &PlanParams,
+    on_generation: Option<Box<dyn Fn(usize) + Send>>,
+    cancel: CancelFlag,
+) -> Result<Analysis, String> {
     let mut rec = GenerationCollector {
         generations: Vec::new(),
         on_generation,
+        cancel,
     };
     let report = plan_with_recorder(shape, params, &mut rec).map_err(|e| e.to_string())?;
     let candidates = candidate_table(&report);

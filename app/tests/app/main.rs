@@ -9,7 +9,7 @@ mod ui;
 #[allow(dead_code)]
 mod rrd;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A fresh scratch directory, removed when dropped.
@@ -26,11 +26,6 @@ impl TempDir {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("create scratch dir");
         Self(dir)
-    }
-
-    /// The directory.
-    pub(crate) fn path(&self) -> &Path {
-        &self.0
     }
 
     /// `name` inside the directory.

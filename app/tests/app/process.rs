@@ -9,7 +9,6 @@ use std::time::{Duration, Instant};
 /// What one run of the process produced.
 struct Output {
     code: i32,
-    stdout: String,
     stderr: String,
 }
 
@@ -26,7 +25,6 @@ fn run_process(args: &[&str], env: &[(&str, &str)]) -> Output {
     let out = cli_process(args, env).output().expect("spawn caging");
     Output {
         code: out.status.code().expect("exited normally"),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
         stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
     }
 }
