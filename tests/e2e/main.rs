@@ -20,6 +20,8 @@ mod layout;
 mod replay;
 /// The sample recordings.
 mod samples;
+/// `--save` on every headless subcommand.
+mod save;
 
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, TempDir};

@@ -7,7 +7,7 @@
 //! it first reached its best. The summary gives medians and the share of shapes where the GA
 //! reached ≥ 99 % of the exact `gmax` at the largest finger count.
 
-use super::common::PlanFlags;
+use super::common::{save_json, PlanFlags};
 use super::{CliError, CliResult, EXIT_FAILURE, EXIT_OK};
 use caging_planner::cspace::PairTable;
 use caging_planner::etplanning::{et_planning, EtParams, Selection};
@@ -40,6 +40,9 @@ pub struct BenchArgs {
     /// Print `caging.bench/1` JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also write the `caging.bench/1` JSON to this file (atomically).
+    #[arg(long, value_name = "FILE.json")]
+    pub save: Option<PathBuf>,
 }
 
 /// One solver's run of Algorithm 1 on one shape.
@@ -422,9 +425,12 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
     let params = args.flags.to_params()?;
     let benched = bench_files(&files, &params, &args, err);
     let summary = summarise(&benched, &params, &args.fingers);
+    let doc = bench_json(&benched, &summary);
+    if let Some(path) = &args.save {
+        save_json(path, &doc)?;
+    }
     if args.json {
-        let text = serde_json::to_string_pretty(&bench_json(&benched, &summary))
-            .map_err(CliError::failure)?;
+        let text = serde_json::to_string_pretty(&doc).map_err(CliError::failure)?;
         writeln!(out, "{text}")?;
     } else {
         write_table(out, &benched, &summary, params.pivots)?;

@@ -24,7 +24,7 @@ fn defaults() -> PlanParams {
 /// The planner's parameters as flags (DESIGN §9). Every flag is optional: the parameters start
 /// from `--params FILE.json` (a `PlanParams` JSON, missing keys at their defaults) or from
 /// [`PlanParams::default`], and each flag given overrides its parameter.
-#[derive(Args, Debug, Clone, Default)]
+#[derive(Args, Debug, Clone, Default, PartialEq)]
 pub struct PlanFlags {
     /// A `PlanParams` JSON file (as `caging plan --json` prints under `params`, or the viewer
     /// saves); flags given on the command line override it.
@@ -171,4 +171,12 @@ pub fn with_recorder<T>(
             Ok(value)
         }
     }
+}
+
+/// `--save FILE` of the report subcommands (`bench`, `table2`, `resolution`): the JSON document
+/// `--json` prints, written atomically (a temporary file renamed into place when complete).
+pub fn save_json(path: &Path, value: &serde_json::Value) -> Result<(), CliError> {
+    let text = serde_json::to_string_pretty(value).map_err(CliError::failure)?;
+    crate::viewer::export::write_atomic(path, format!("{text}\n").as_bytes())
+        .map_err(CliError::failure)
 }

@@ -1,7 +1,7 @@
 //! `caging resolution` (issue 5): plan from masks rendered at several resolutions, replay on
 //! the true outline.
 
-use super::common::load_shape_arg;
+use super::common::{load_shape_arg, save_json};
 use super::replay::replay_error;
 use super::{CliError, CliResult, EXIT_OK};
 use caging_planner::input::Shape;
@@ -9,8 +9,9 @@ use caging_planner::replay::default_threads;
 use caging_planner::replay::experiment::{resolution, ResolutionParams, ResolutionRow};
 use caging_planner::replay::ReplayParams;
 use clap::Args;
-use serde_json::json;
+use serde_json::{json, Value};
 use std::io::Write;
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Arguments of `caging resolution`.
@@ -37,6 +38,9 @@ pub struct ResolutionArgs {
     /// Print `caging.resolution/1` JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also write the `caging.resolution/1` JSON to this file (atomically).
+    #[arg(long, value_name = "FILE.json")]
+    pub save: Option<PathBuf>,
 }
 
 
@@ -86,6 +90,26 @@ fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionPar
     s
 }
 
+/// The `caging.resolution/1` JSON.
+fn resolution_json(shape: &Shape, omega: f64, rows: &[ResolutionRow]) -> Value {
+    json!({
+        "schema": "caging.resolution/1",
+        "shape": {"name": shape.name(), "units": shape.units()},
+        "omega": omega,
+        "rows": rows.iter().map(|r| json!({
+            "px_per_cm": r.px_per_cm,
+            "boundary_points": r.boundary_points,
+            "mean_margin": r.mean_margin,
+            "trials": r.tally.trials,
+            "planned": r.tally.trials - r.tally.unplanned,
+            "success_rate": r.tally.success_rate(),
+            "immobilised": r.tally.immobilised,
+            "stalled": r.tally.stalled,
+            "escaped": r.tally.escaped,
+        })).collect::<Vec<_>>(),
+    })
+}
+
 /// Runs `caging resolution`.
 pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&a.shape)?;
@@ -120,27 +144,15 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
         rows.len() * a.trials,
         t.elapsed().as_secs_f64()
     )?;
+    let doc = resolution_json(&shape, a.omega, &rows);
+    if let Some(path) = &a.save {
+        save_json(path, &doc)?;
+    }
     if a.json {
-        let v = json!({
-            "schema": "caging.resolution/1",
-            "shape": {"name": shape.name(), "units": shape.units()},
-            "omega": a.omega,
-            "rows": rows.iter().map(|r| json!({
-                "px_per_cm": r.px_per_cm,
-                "boundary_points": r.boundary_points,
-                "mean_margin": r.mean_margin,
-                "trials": r.tally.trials,
-                "planned": r.tally.trials - r.tally.unplanned,
-                "success_rate": r.tally.success_rate(),
-                "immobilised": r.tally.immobilised,
-                "stalled": r.tally.stalled,
-                "escaped": r.tally.escaped,
-            })).collect::<Vec<_>>(),
-        });
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&v).map_err(CliError::failure)?
+            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
         )?;
     } else {
         write!(out, "{}", resolution_text(&shape, &rows, &params))?;

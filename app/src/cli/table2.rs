@@ -1,6 +1,7 @@
 //! `caging table2` (issue 5): the paper's Table 2, pass/fail per target and ω, replayed in
 //! rapier beside the paper's verdicts.
 
+use super::common::save_json;
 use super::replay::replay_error;
 use super::{CliError, CliResult, EXIT_OK};
 use caging_planner::replay::default_threads;
@@ -8,6 +9,7 @@ use caging_planner::replay::experiment::{table2, Table2Params, Table2Row, PAPER_
 use clap::Args;
 use serde_json::{json, Value};
 use std::io::Write;
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Arguments of `caging table2`.
@@ -25,6 +27,9 @@ pub struct Table2Args {
     /// Print `caging.table2/1` JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also write the `caging.table2/1` JSON to this file (atomically).
+    #[arg(long, value_name = "FILE.json")]
+    pub save: Option<PathBuf>,
 }
 
 
@@ -122,11 +127,15 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
         t.elapsed().as_secs_f64(),
         params.threads
     )?;
+    let doc = table2_json(&rows);
+    if let Some(path) = &a.save {
+        save_json(path, &doc)?;
+    }
     if a.json {
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&table2_json(&rows)).map_err(CliError::failure)?
+            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
         )?;
     } else {
         write!(out, "{}", table2_text(&rows, &params))?;

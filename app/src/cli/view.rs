@@ -1,6 +1,9 @@
-//! `caging view SHAPE [--screenshot FILE.png] [--stage S]` and the default viewer.
+//! `caging view SHAPE [plan flags] [--screenshot FILE.png] [--stage S] [--save FILE.rrd]` and
+//! the default viewer.
 
+use super::common::{load_shape_arg, plan_error, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_OK};
+use caging_planner::plan::plan_with_recorder;
 use crate::viewer::{screenshot, ScreenshotRequest, ShapeSource, ViewStage};
 use clap::Args;
 use std::io::Write;
@@ -12,6 +15,10 @@ pub struct ViewArgs {
     /// Shape file or built-in name.
     #[arg(default_value = "polygon")]
     pub shape: String,
+    /// The planner's flags, as for `caging plan` (`--solver ga`, …). Without any, the viewer
+    /// opens with its persisted parameters (a screenshot with the defaults).
+    #[command(flatten)]
+    pub flags: PlanFlags,
     /// Render one frame to this PNG and exit (offscreen; no display needed).
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
@@ -24,6 +31,9 @@ pub struct ViewArgs {
     /// Screenshot size in points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1360x860")]
     pub size: String,
+    /// With `--screenshot`: also write a Rerun recording of the plan shown.
+    #[arg(long, value_name = "FILE.rrd", requires = "screenshot")]
+    pub save: Option<PathBuf>,
 }
 
 /// Runs `caging view`.
@@ -36,17 +46,29 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
         })?),
     };
     let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
+    let params = args.flags.to_params()?;
     let Some(path) = args.screenshot else {
-        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage)
+        let given = (args.flags != PlanFlags::default()).then_some(params);
+        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage, given)
             .map_err(CliError::failure)?;
         return Ok(EXIT_OK);
     };
-    // Validate the shape first so a bad file exits 2 like the other subcommands.
-    source.load().map_err(CliError::input)?;
+    // Validate the shape and the parameters first so bad input exits 2 like the other
+    // subcommands, before any file is written.
+    let shape = load_shape_arg(&args.shape)?;
+    params
+        .validate(&shape)
+        .map_err(|e| plan_error(&args.shape, &e))?;
     let size = parse_size(&args.size)?;
+    if let Some(save) = &args.save {
+        with_recorder(Some(save), "caging_view", |rec| {
+            plan_with_recorder(&shape, &params, rec).map_err(|e| plan_error(&args.shape, &e))
+        })?;
+    }
     let req = ScreenshotRequest {
         source,
         stage: stage.unwrap_or(ViewStage::Plan),
+        params,
         path: path.clone(),
         size,
         show_timings: args.timings,

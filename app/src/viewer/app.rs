@@ -98,12 +98,20 @@ impl ViewerApp {
         app
     }
 
-    /// The app eframe creates: settings from storage, `path` (a file or built-in name) if given.
-    pub fn from_creation_context(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> Self {
-        let settings: Settings = cc
+    /// The app eframe creates: settings from storage, `path` (a file or built-in name) and
+    /// `params` (the command line's) if given.
+    pub fn from_creation_context(
+        cc: &eframe::CreationContext<'_>,
+        path: Option<PathBuf>,
+        params: Option<caging_planner::plan::PlanParams>,
+    ) -> Self {
+        let mut settings: Settings = cc
             .storage
             .and_then(|s| eframe::get_value(s, STORAGE_KEY))
             .unwrap_or_default();
+        if let Some(p) = params {
+            settings.params = p;
+        }
         Self::build(
             settings,
             path.map(|p| ShapeSource::from_arg(&p)),

@@ -40,6 +40,7 @@ pub use screenshot::{screenshot, ScreenshotRequest};
 pub use session::ShapeSource;
 pub use stepper::ViewStage;
 
+use caging_planner::plan::PlanParams;
 use std::path::PathBuf;
 
 /// Key of the persisted settings in eframe's storage.
@@ -47,11 +48,16 @@ pub const STORAGE_KEY: &str = "caging.viewer/1";
 
 /// Opens the viewer on `shape` (a file or a built-in name; the built-in default when `None`).
 pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
-    open_at(shape, None)
+    open_at(shape, None, None)
 }
 
-/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`).
-pub fn open_at(shape: Option<PathBuf>, stage: Option<ViewStage>) -> anyhow::Result<()> {
+/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`) with `params` (the
+/// persisted parameters when `None`).
+pub fn open_at(
+    shape: Option<PathBuf>,
+    stage: Option<ViewStage>,
+    params: Option<PlanParams>,
+) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("caging — visual debugger")
@@ -63,7 +69,7 @@ pub fn open_at(shape: Option<PathBuf>, stage: Option<ViewStage>) -> anyhow::Resu
         "caging",
         options,
         Box::new(move |cc| {
-            let mut app = ViewerApp::from_creation_context(cc, shape);
+            let mut app = ViewerApp::from_creation_context(cc, shape, params);
             if let Some(stage) = stage {
                 app.settings.stage = stage;
             }

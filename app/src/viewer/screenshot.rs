@@ -7,6 +7,7 @@ use super::panels::Command;
 use super::session::ShapeSource;
 use super::state::Settings;
 use super::stepper::ViewStage;
+use caging_planner::plan::PlanParams;
 use std::path::PathBuf;
 
 /// What to render.
@@ -16,6 +17,8 @@ pub struct ScreenshotRequest {
     pub source: ShapeSource,
     /// The stage shown.
     pub stage: ViewStage,
+    /// The planner's parameters.
+    pub params: PlanParams,
     /// Output PNG.
     pub path: PathBuf,
     /// Window size in points.
@@ -24,10 +27,12 @@ pub struct ScreenshotRequest {
     pub show_timings: bool,
 }
 
-/// Renders one frame of a fresh viewer (default settings) and writes it as PNG.
+/// Renders one frame of a fresh viewer (default settings but the stage and parameters) and
+/// writes it as PNG (atomically).
 pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
     let settings = Settings {
         stage: req.stage,
+        params: req.params.clone(),
         ..Settings::default()
     };
     let mut app = ViewerApp::new(settings, Some(req.source.clone()));

@@ -125,3 +125,44 @@ fn a_killed_run_never_leaves_a_file_under_the_final_name() {
         dir.files()
     );
 }
+
+/// `caging view` takes the plan flags: `--solver ga` opens the viewer on the GA (its recording,
+/// written with `--save` beside the screenshot, has the GA's generations; the default solver's
+/// has none), and the screenshot is a readable PNG of the requested size.
+#[test]
+fn view_takes_the_plan_flags_and_saves_the_plan_it_shows() {
+    let dir = TempDir::new("view");
+    let gl = [("WGPU_BACKEND", "gl")];
+    let shot = |name: &str, extra: &[&str]| {
+        let png = dir.join(&format!("{name}.png"));
+        let rrd = dir.join(&format!("{name}.rrd"));
+        let mut args = vec!["view", "polygon", "--stage", "search", "--size", "640x400"];
+        args.extend_from_slice(extra);
+        args.extend([
+            "--screenshot",
+            png.to_str().unwrap(),
+            "--save",
+            rrd.to_str().unwrap(),
+        ]);
+        let out = run_process(&args, &gl);
+        assert_eq!(out.code, 0, "{args:?}: {}", out.stderr);
+        let img = image::open(&png).expect("a PNG");
+        assert!(img.width() >= 640 && img.height() >= 400, "{}x{}", img.width(), img.height());
+        Recording::read(&rrd).expect("a recording")
+    };
+    let ga = shot("ga", &["--solver", "ga", "--seed", "3"]);
+    assert!(ga.entities().contains("search/best_margin"), "GA generations");
+    let exact = shot("exact", &[]);
+    assert!(exact.entities().contains("plan/fingers"));
+    assert!(!exact.entities().contains("search/best_margin"), "no GA by default");
+    let files = dir.files();
+    assert_eq!(files, ["exact.png", "exact.rrd", "ga.png", "ga.rrd"], "no temporary files");
+    // Bad parameters: exit 2, nothing written.
+    let png = dir.join("bad.png");
+    let out = run_process(
+        &["view", "polygon", "--pivots", "1", "--screenshot", png.to_str().unwrap()],
+        &gl,
+    );
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(!png.exists());
+}
