@@ -41,6 +41,8 @@ pub struct ViewerApp {
     pub status: Option<Status>,
     job: Option<(u64, Job<Result<Analysis, String>>)>,
     replay_job: Option<(u64, Job<Result<ReplayRun, String>>)>,
+    /// Whether the last cancelled planning job's thread has returned (its planner stopped).
+    cancelled_plan: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     replay_playing: bool,
     serial: u64,
     dirty: bool,
@@ -81,6 +83,7 @@ impl ViewerApp {
             status,
             job: None,
             replay_job: None,
+            cancelled_plan: None,
             replay_playing: false,
             serial: 0,
             dirty: false,
@@ -129,6 +132,15 @@ impl ViewerApp {
         self.job.is_some() || self.replay_job.is_some()
     }
 
+    /// Whether the thread of the last cancelled planning job has returned (`None`: nothing
+    /// was cancelled). Cancelling sets the job's [`caging_planner::search::CancelFlag`], so the
+    /// planner stops instead of running to its end.
+    pub fn cancelled_plan_stopped(&self) -> Option<bool> {
+        self.cancelled_plan
+            .as_ref()
+            .map(|f| f.load(std::sync::atomic::Ordering::Acquire))
+    }
+
     /// Plans the session's shape: on the UI thread when quick, else as a background job.
     fn replan(&mut self, ctx: Option<&egui::Context>) {
         self.dirty = false;
@@ -136,6 +148,7 @@ impl ViewerApp {
         let params = self.settings.params.clone();
         if let Some((_, job)) = self.job.take() {
             job.cancel();
+            self.cancelled_plan = Some(job.finished());
         }
         match ctx {
             Some(ctx) if !is_quick(&params) => {
@@ -286,6 +299,7 @@ impl ViewerApp {
             Command::CancelJob => {
                 if let Some((_, job)) = self.job.take() {
                     job.cancel();
+                    self.cancelled_plan = Some(job.finished());
                     self.info("planning cancelled; the previous plan stays".into());
                 }
                 if let Some((_, job)) = self.replay_job.take() {

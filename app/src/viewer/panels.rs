@@ -143,7 +143,7 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     }
     for (group, list) in groups {
         let open = group == "plan" || group == "τ" || (group == "GA" && ga_runs);
-        egui::CollapsingHeader::new(group)
+        egui::CollapsingHeader::new(format!("{group} parameters"))
             .default_open(open)
             .show(ui, |ui| {
                 egui::Grid::new(("params", group))

@@ -169,10 +169,16 @@ fn ga_generations_drive_the_slider_and_the_plot() {
 fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
     let mut h = harness(ViewStage::Search, false);
     let before = h.state().session.analysis.as_ref().unwrap().report.solver;
-    h.state_mut().settings.params.solver = caging_planner::search::SolverKind::Ga;
+    // A GA that never stops by itself (a billion generations, no stagnation stop): only Esc
+    // can end it.
+    let params = &mut h.state_mut().settings.params;
+    params.solver = caging_planner::search::SolverKind::Ga;
+    params.ga.generations = 1_000_000_000;
+    params.ga.stagnation = 1_000_000_000;
     h.key_press(egui::Key::R);
-    h.run_steps(1);
+    h.run_steps(3);
     assert!(h.state().busy(), "the GA plans off the UI thread");
+    assert_eq!(h.state().cancelled_plan_stopped(), None);
     h.key_press(egui::Key::Escape);
     h.run_steps(2);
     assert!(!h.state().busy());
@@ -182,7 +188,14 @@ fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
         before,
         "the previous plan stays"
     );
-    // Re-plan again and wait: the GA's generations arrive.
+    // Esc stopped the planner itself: the endless search's thread returns.
+    let start = std::time::Instant::now();
+    while h.state().cancelled_plan_stopped() != Some(true) {
+        assert!(start.elapsed().as_secs() < 120, "the cancelled GA kept running");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    // Re-plan with the default GA and wait: the GA's generations arrive.
+    h.state_mut().settings.params.ga = Default::default();
     h.key_press(egui::Key::R);
     h.run_steps(1);
     let start = std::time::Instant::now();
