@@ -4,7 +4,8 @@
 //! Each bench first asserts the known answer of what it measures.
 
 use caging_app::viewer::canvas::CanvasView;
-use caging_app::viewer::session::{analyse, Session, ShapeSource};
+use caging_app::viewer::analysis::analyse;
+use caging_app::viewer::session::{Session, ShapeSource};
 use caging_app::viewer::state::Settings;
 use caging_app::viewer::teaching::Fingers;
 use caging_app::viewer::ViewStage;

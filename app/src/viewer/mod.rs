@@ -7,7 +7,8 @@
 //!
 //! Layout (after the app habits of the project's STYLE page):
 //! - [`state`]: the persisted [`state::Settings`] (parameters, layers, stage), apart from
-//! - [`session`]: runtime data (the loaded shape, the plan, the teaching fingers, jobs);
+//! - [`session`]: runtime data (the loaded shape, the plan, the teaching fingers, jobs), over
+//!   [`analysis`] (a plan and what is shown around it, shared with [`teaching`]);
 //! - [`panels`] draw widgets and return [`panels::Command`]s, applied after the frame by [`app`];
 //! - [`canvas`]: the model in world coordinates with one `to_screen` transform;
 //! - [`worker`]: long work (the GA at high resolution) off the UI thread, with progress;
@@ -20,6 +21,7 @@
 //! space to pan, scroll to zoom, double-click to fit, drag a finger to move it (Shift: off the
 //! boundary), click a finger or pivot to select it.
 
+pub mod analysis;
 pub mod app;
 pub mod canvas;
 pub mod export;

@@ -2,7 +2,7 @@
 //! regions, margins and closure recomputed by the planner ([`PlanGeometry::new`], which calls
 //! [`caging_planner::margin::evaluate_positions`]) on every drag event, and a verdict in words.
 
-use super::session::Analysis;
+use super::analysis::Analysis;
 use caging_planner::hull::RoundedConvex;
 use caging_planner::kernel::Vec2;
 use caging_planner::pivots::BoundaryWalk;
@@ -239,7 +239,7 @@ fn empty_geometry() -> PlanGeometry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::viewer::session::analyse;
+    use crate::viewer::analysis::analyse;
     use caging_planner::input::builtin;
     use caging_planner::plan::PlanParams;
 

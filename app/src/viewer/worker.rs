@@ -120,7 +120,7 @@ mod tests {
         let ctx = egui::Context::default();
         let (tx, rx) = mpsc::channel();
         let job = Job::spawn("planning", 0, &ctx, move |tick, flag| {
-            let r = super::super::session::analyse_cancellable(
+            let r = super::super::analysis::analyse_cancellable(
                 &builtin::polygon(),
                 &params,
                 Some(tick),
