@@ -559,3 +559,47 @@ fn the_square_at_omega_one_half_is_caged_in_translation_but_not_in_rotation() {
     .unwrap();
     assert!(!tight.outcome.escaped(), "{}", tight.outcome);
 }
+
+/// Replay parameters are checked all at once, each problem typed and named by its field (never
+/// by a command-line flag).
+#[test]
+fn replay_validation_reports_every_problem_at_once() {
+    use caging_planner::replay::ReplayProblem;
+    let bad = ReplayParams {
+        omega: 1.5,
+        dt: -1.0,
+        probes: ProbeParams {
+            max_speed: f64::NAN,
+            ..ProbeParams::default()
+        },
+        error: PerceptionError {
+            max_scale: 0.7,
+            ..PerceptionError::none()
+        },
+        ..ReplayParams::default()
+    };
+    let Err(ReplayError::Params(problems)) = bad.validate() else {
+        panic!("invalid parameters accepted");
+    };
+    assert_eq!(problems.len(), 4, "{problems:?}");
+    assert_eq!(problems[0], ReplayProblem::NotPositive { name: "dt", value: -1.0 });
+    assert_eq!(
+        problems[1],
+        ReplayProblem::NotBelow { name: "omega", value: 1.5, limit: 1.0 }
+    );
+    assert_eq!(
+        problems[2],
+        ReplayProblem::NotBelow { name: "error.max_scale", value: 0.7, limit: 0.5 }
+    );
+    assert!(
+        matches!(problems[3], ReplayProblem::Negative { name: "probes.max_speed", value } if value.is_nan()),
+        "{:?}",
+        problems[3]
+    );
+    let text = ReplayError::Params(problems).to_string();
+    assert!(!text.contains("--"), "no flag names: {text}");
+    for name in ["dt", "omega", "error.max_scale", "probes.max_speed"] {
+        assert!(text.contains(name), "{name} in {text}");
+    }
+    assert!(ReplayParams::default().validate().is_ok());
+}

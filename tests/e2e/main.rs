@@ -8,6 +8,8 @@
 mod atomic;
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
+/// The `caging.plan/1` JSON contract, margins recomputed from it.
+mod contract;
 /// A seeded corpus of mutated real inputs through `caging plan` (issue 13).
 mod corpus;
 /// Same input and seed, same content.

@@ -4,7 +4,7 @@
 //! A loose cage only shows itself when the object tries to leave; the probes make it try, in
 //! many directions, with a seeded schedule so that a failing trial can be replayed exactly.
 
-use super::ReplayParams;
+use super::{ReplayParams, ReplayProblem};
 use crate::kernel::Vec2;
 use crate::rng::Rng;
 use std::f64::consts::TAU;
@@ -44,23 +44,24 @@ impl PerceptionError {
         self.max_translation == 0.0 && self.max_rotation == 0.0 && self.max_scale == 0.0
     }
 
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    /// Pushes every out-of-range bound onto `problems`.
+    pub(crate) fn check(&self, problems: &mut Vec<ReplayProblem>) {
         for (name, v) in [
-            ("max_translation", self.max_translation),
-            ("max_rotation", self.max_rotation),
-            ("max_scale", self.max_scale),
+            ("error.max_translation", self.max_translation),
+            ("error.max_rotation", self.max_rotation),
+            ("error.max_scale", self.max_scale),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("perception error {name} = {v} must be ≥ 0"));
+                problems.push(ReplayProblem::Negative { name, value: v });
             }
         }
         if self.max_scale >= 0.5 {
-            return Err(format!(
-                "perception error max_scale = {} must be < 0.5",
-                self.max_scale
-            ));
+            problems.push(ReplayProblem::NotBelow {
+                name: "error.max_scale",
+                value: self.max_scale,
+                limit: 0.5,
+            });
         }
-        Ok(())
     }
 }
 
@@ -116,34 +117,36 @@ impl ProbeParams {
         self.hold_probes + self.contract_probes
     }
 
-    pub(crate) fn validate(&self) -> Result<(), String> {
-        if !(self.max_speed.is_finite() && self.max_speed >= 0.0) {
-            return Err(format!("probe max_speed = {} must be ≥ 0", self.max_speed));
-        }
-        if !(self.max_spin.is_finite() && self.max_spin >= 0.0) {
-            return Err(format!("probe max_spin = {} must be ≥ 0", self.max_spin));
-        }
-        if !(self.push_duration.is_finite() && self.push_duration >= 0.0) {
-            return Err(format!(
-                "probe push_duration = {} must be ≥ 0",
-                self.push_duration
-            ));
+    /// Pushes every out-of-range probe parameter onto `problems`.
+    pub(crate) fn check(&self, problems: &mut Vec<ReplayProblem>) {
+        for (name, v) in [
+            ("probes.max_speed", self.max_speed),
+            ("probes.max_spin", self.max_spin),
+            ("probes.push_duration", self.push_duration),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                problems.push(ReplayProblem::Negative { name, value: v });
+            }
         }
         if !(0.0..=1.0).contains(&self.min_speed_fraction) {
-            return Err(format!(
-                "probe min_speed_fraction = {} must be in [0, 1]",
-                self.min_speed_fraction
-            ));
+            problems.push(ReplayProblem::Outside {
+                name: "probes.min_speed_fraction",
+                value: self.min_speed_fraction,
+                min: 0.0,
+                max: 1.0,
+            });
         }
-        if self.count() > 1000 {
-            return Err(format!(
-                "{} probes is too many (at most 1000)",
-                self.count()
-            ));
+        if self.count() > MAX_PROBES {
+            problems.push(ReplayProblem::TooManyProbes {
+                count: self.count(),
+                max: MAX_PROBES,
+            });
         }
-        Ok(())
     }
 }
+
+/// Most probes of one trial.
+pub const MAX_PROBES: usize = 1000;
 
 /// One probe: from `time` on, over `duration` (0: at once), the object's velocity gains
 /// `velocity` and its spin gains `spin`.

@@ -14,6 +14,7 @@
 use super::render::rasterise;
 use super::{
     parallel_map, replay_setup, trial_seed, FingerTarget, ReplayError, ReplayOutcome, ReplayParams,
+    ReplayProblem,
     ReplaySetup,
 };
 use crate::input::mask::{shape_from_mask, MaskParams};
@@ -258,18 +259,22 @@ pub fn resolution(
 ) -> Result<Vec<ResolutionRow>, ReplayError> {
     params.replay.validate()?;
     let per_cm = shape.units().per_cm().ok_or_else(|| {
-        ReplayError::Params(format!(
-            "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            shape.name(),
-            shape.units()
-        ))
+        ReplayError::Params(vec![ReplayProblem::NotMetric {
+            shape: shape.name().to_string(),
+            units: shape.units().to_string(),
+        }])
     })?;
-    for &r in &params.px_per_cm {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(ReplayError::Params(format!(
-                "resolution {r} px/cm must be > 0"
-            )));
-        }
+    let bad: Vec<ReplayProblem> = params
+        .px_per_cm
+        .iter()
+        .filter(|r| !(r.is_finite() && **r > 0.0))
+        .map(|&value| ReplayProblem::NotPositive {
+            name: "px_per_cm",
+            value,
+        })
+        .collect();
+    if !bad.is_empty() {
+        return Err(ReplayError::Params(bad));
     }
     let (nr, k) = (params.px_per_cm.len(), params.trials);
     let trials = parallel_map(nr * k, params.threads, |job| {
@@ -315,9 +320,9 @@ fn resolution_trial(
     let mut rng = Rng::new(seed);
     let offset = Vec2::new(rng.next_f64(), rng.next_f64());
     let Some((mask, raster)) = rasterise(shape, px_per_unit, offset, 2) else {
-        return Err(ReplayError::Params(format!(
-            "{px_per_unit} px per unit makes too large an image"
-        )));
+        return Err(ReplayError::Params(vec![ReplayProblem::ImageTooLarge {
+            px_per_unit,
+        }]));
     };
     let Ok(traced) = shape_from_mask(
         Path::new(shape.name()),

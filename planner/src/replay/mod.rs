@@ -155,9 +155,9 @@ impl ReplayParams {
         }
     }
 
-    /// Checks ranges before any work.
+    /// Checks ranges before any work, reporting every problem at once.
     pub fn validate(&self) -> Result<(), ReplayError> {
-        let bad = |m: String| Err(ReplayError::Params(m));
+        let mut problems = Vec::new();
         let positive = [
             ("finger_radius", self.finger_radius),
             ("contraction_speed", self.contraction_speed),
@@ -169,7 +169,7 @@ impl ReplayParams {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return bad(format!("{name} = {v} must be > 0"));
+                problems.push(ReplayProblem::NotPositive { name, value: v });
             }
         }
         let non_negative = [
@@ -185,22 +185,122 @@ impl ReplayParams {
         ];
         for (name, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
-                return bad(format!("{name} = {v} must be ≥ 0"));
+                problems.push(ReplayProblem::Negative { name, value: v });
             }
         }
         if self.omega >= 1.0 {
-            return bad(format!(
-                "omega = {} must be < 1 (paper: ω ∈ [0, 1))",
-                self.omega
-            ));
+            // The paper's ω ∈ [0, 1): the fingers start inside the breaking margin.
+            problems.push(ReplayProblem::NotBelow {
+                name: "omega",
+                value: self.omega,
+                limit: 1.0,
+            });
         }
-        if self.dt > 0.05 {
-            return bad(format!("dt = {} s is too coarse (at most 0.05 s)", self.dt));
+        if self.dt > MAX_DT {
+            problems.push(ReplayProblem::Above {
+                name: "dt",
+                value: self.dt,
+                max: MAX_DT,
+            });
         }
-        self.error.validate().map_err(ReplayError::Params)?;
-        self.probes.validate().map_err(ReplayError::Params)?;
-        Ok(())
+        self.error.check(&mut problems);
+        self.probes.check(&mut problems);
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(ReplayError::Params(problems))
+        }
     }
+}
+
+/// Coarsest physics step accepted, seconds.
+pub const MAX_DT: f64 = 0.05;
+
+/// One out-of-range replay parameter or input (validation reports all of them at once). Names
+/// are the parameters' field paths (`omega`, `probes.max_speed`), not command-line flags.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ReplayProblem {
+    /// Must be finite and > 0.
+    #[error("{name} = {value} must be > 0")]
+    NotPositive {
+        /// Parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// Must be finite and ≥ 0.
+    #[error("{name} = {value} must be ≥ 0")]
+    Negative {
+        /// Parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// Must be below `limit`.
+    #[error("{name} = {value} must be < {limit}")]
+    NotBelow {
+        /// Parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Exclusive upper limit.
+        limit: f64,
+    },
+    /// Must be at most `max`.
+    #[error("{name} = {value} must be at most {max}")]
+    Above {
+        /// Parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Inclusive upper limit.
+        max: f64,
+    },
+    /// Must lie in `[min, max]`.
+    #[error("{name} = {value} must be in [{min}, {max}]")]
+    Outside {
+        /// Parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Smallest valid value.
+        min: f64,
+        /// Largest valid value.
+        max: f64,
+    },
+    /// Too many probes in one trial.
+    #[error("{count} probes is too many (at most {max})")]
+    TooManyProbes {
+        /// Probes asked for.
+        count: usize,
+        /// Most allowed.
+        max: usize,
+    },
+    /// A replay needs at least two fingers.
+    #[error("{0} fingers cannot cage anything")]
+    TooFewFingers(usize),
+    /// The experiment needs a metric shape.
+    #[error("{shape}: the resolution experiment needs metric units (m, cm, mm), not {units}")]
+    NotMetric {
+        /// Shape name.
+        shape: String,
+        /// Its units.
+        units: String,
+    },
+    /// The rendered mask would be too large.
+    #[error("{px_per_unit} px per unit makes too large an image")]
+    ImageTooLarge {
+        /// Resolution asked for.
+        px_per_unit: f64,
+    },
+}
+
+fn join_problems(problems: &[ReplayProblem]) -> String {
+    problems
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// How a replay ended. Displacement is the distance the object's centroid moved from its true
@@ -319,9 +419,9 @@ pub enum ReplayError {
     /// The report has no plan (the planner found no cage).
     #[error("no plan to replay: the planner found no cage")]
     NoPlan,
-    /// A parameter is out of range.
-    #[error("bad replay parameter: {0}")]
-    Params(String),
+    /// Parameters (or inputs) out of range: every problem found.
+    #[error("bad replay parameters: {}", join_problems(.0))]
+    Params(Vec<ReplayProblem>),
     /// The object's outline could not be turned into a collider.
     #[error("cannot build a physics body for {shape}: {reason}")]
     Collider {
@@ -396,16 +496,15 @@ pub fn replay_setup(
 ) -> Result<ReplayResult, ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(format!(
-            "{} fingers cannot cage anything",
-            setup.fingers.len()
-        )));
+        return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
+            setup.fingers.len(),
+        )]));
     }
     if !(setup.margin.is_finite() && setup.margin >= 0.0) {
-        return Err(ReplayError::Params(format!(
-            "margin {} must be ≥ 0",
-            setup.margin
-        )));
+        return Err(ReplayError::Params(vec![ReplayProblem::Negative {
+            name: "margin",
+            value: setup.margin,
+        }]));
     }
     let mut rng = Rng::new(params.seed);
     let contraction_time = params.omega * setup.margin / params.contraction_speed;
@@ -424,10 +523,9 @@ pub fn replay_with_disturbance(
 ) -> Result<ReplayResult, ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(format!(
-            "{} fingers cannot cage anything",
-            setup.fingers.len()
-        )));
+        return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
+            setup.fingers.len(),
+        )]));
     }
     let mut sorted = disturbance.clone();
     sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
