@@ -119,8 +119,13 @@ fn bad_parameters_are_exit_code_2() {
     let (code, _, err) = run(&["plan", &mug, "--tau-rule", "paper"]);
     assert_eq!(code, 2);
     assert!(err.contains("--px-per-unit"), "{err}");
-    let (code, _, err) = run(&["plan", &mug, "--tau-rule", "paper", "--px-per-unit", "0.5"]);
-    assert!(code == 0 || code == 3, "{err}");
+    // With a resolution the rule applies: coarse pixels make τ (in squared pixels) exceed the
+    // best margin (no cage, exit 3), fine ones let the plan through (exit 0).
+    let (code, out, err) = run(&["plan", &mug, "--tau-rule", "paper", "--px-per-unit", "0.5"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(out.contains("does not exceed τ"), "{out}");
+    let (code, _, err) = run(&["plan", &mug, "--tau-rule", "paper", "--px-per-unit", "1000"]);
+    assert_eq!(code, 0, "{err}");
 }
 
 fn asset(rel: &str) -> String {
