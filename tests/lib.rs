@@ -1,4 +1,4 @@
-//! Helpers for the end-to-end suite (`e2e.rs`): run the `caging` command line in-process (the
+//! Helpers for the end-to-end suite (`e2e/main.rs`): run the `caging` command line in-process (the
 //! same code path as the binary), scratch directories, and [`rrd::Recording`], which reads
 //! recordings back with Rerun's own reader.
 

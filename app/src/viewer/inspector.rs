@@ -194,9 +194,15 @@ fn generations(ui: &mut Ui, session: &Session, playing: bool, commands: &mut Vec
         }
     });
     let rep = &a.generations[g];
+    let phase = match rep.phase {
+        caging_planner::search::ga::Phase::MaxMargin => "largest margin".to_string(),
+        caging_planner::search::ga::Phase::MinScatter { threshold } => {
+            format!("least scatter above τ = {threshold:.6}")
+        }
+    };
     ui.label(format!(
-        "{} fingers, {:?}: best margin {:.6}, mean {:.6}, diversity {:.2}",
-        rep.fingers, rep.phase, rep.best_margin, rep.mean_margin, rep.diversity
+        "{} fingers, {phase}: best margin {:.6}, mean {:.6}, diversity {:.2}",
+        rep.fingers, rep.best_margin, rep.mean_margin, rep.diversity
     ));
     let best: Vec<[f64; 2]> = a
         .generations
