@@ -38,6 +38,10 @@ pub const SEARCH_BEST_SCATTER: &str = "search/best_scatter";
 pub const SEARCH_FINGERS: &str = "search/fingers";
 /// Points2D on `generation`: every finger of every genome (colour = finger index in the genome).
 pub const SEARCH_POPULATION: &str = "search/population";
+/// BarChart at stage `search`: the best margin of every generation of the search, in order (all
+/// attempts one after the other; a gap of NaN where no genome had closure), so the search shows on
+/// the `stage` timeline too.
+pub const SEARCH_HISTORY: &str = "search/history";
 /// LineStrips2D on `sim_time`: the object's outline during the replay.
 pub const SIM_OBJECT: &str = "sim/object";
 /// Points2D on `sim_time`: the fingers during the replay (radius = finger radius).

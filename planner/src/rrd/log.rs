@@ -1,6 +1,7 @@
 //! One small `log_*` step per [`crate::recorder::Recorder`] event: turns the planner's plain data
 //! into the archetypes of [`super::layout`] and sends them on the right timeline.
 
+use super::blueprint::Contents;
 use super::layout::{self as L, cc_entity};
 use super::palette::{
     finger_color, BOUNDARY_COLOR, DIFFERENCE_BODY_COLOR, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR,
@@ -17,7 +18,7 @@ use crate::recorder::{ReplayFrame, Stage};
 use crate::search::ga::GenerationReport;
 use rerun::components::{Radius, TextLogLevel};
 use rerun::{
-    Arrows2D, AsComponents, LineStrips2D, Points2D, RecordingStream, Scalars,
+    Arrows2D, AsComponents, BarChart, LineStrips2D, Points2D, RecordingStream, Scalars,
     SerializedComponentColumn, TextDocument, TextLog, TimeColumn,
 };
 
@@ -61,6 +62,10 @@ pub(crate) struct Logger {
     pivots: Vec<[f32; 2]>,
     last_sim_time: Option<f64>,
     pending: Generations,
+    /// Best margin of every generation logged so far (for `search/history`).
+    history: Vec<f64>,
+    /// The plan summary, logged again on `sim_time` when a replay follows.
+    summary: Option<String>,
 }
 
 fn xy(v: &Vec2) -> [f32; 2] {
@@ -110,6 +115,8 @@ impl Logger {
             pivots: Vec::new(),
             last_sim_time: None,
             pending: Generations::default(),
+            history: Vec::new(),
+            summary: None,
         }
     }
 
@@ -131,6 +138,11 @@ impl Logger {
     }
 
     /// Drops the stream (its threads stop; nothing more is written).
+    /// The open stream, if any.
+    pub(crate) fn stream(&self) -> Option<&RecordingStream> {
+        self.stream.as_ref()
+    }
+
     pub(crate) fn close(&mut self) {
         self.pending = Generations::default();
         self.stream.take();
@@ -194,9 +206,12 @@ impl Logger {
             When::Static,
             &Points2D::new(points.clone())
                 .with_colors([BOUNDARY_COLOR])
-                .with_radii([Radius::new_ui_points(BOUNDARY_UI_RADIUS)]),
+                .with_radii([boundary_radius(&cloud.points)]),
         );
-        let len = NORMAL_LENGTH_REL * bbox_diagonal(&cloud.points);
+        // 4 % of the diagonal, but at most three point spacings: on a dense traced cloud the
+        // arrows form a thin band along the outline instead of a smear.
+        let len = (NORMAL_LENGTH_REL * bbox_diagonal(&cloud.points))
+            .min(3.0 * mean_spacing(&cloud.points));
         let vectors: Vec<[f32; 2]> = cloud.normals.iter().map(|n| xy(&(n * len))).collect();
         self.emit(
             L::SHAPE_NORMALS,
@@ -283,6 +298,7 @@ impl Logger {
     }
 
     pub(crate) fn generation(&mut self, g: &GenerationReport) {
+        self.history.push(finite_or_nan(g.best_margin));
         let p = &mut self.pending;
         p.index.push(g.index as i64);
         p.best_margin.push(finite_or_nan(g.best_margin));
@@ -396,6 +412,7 @@ impl Logger {
                 .with_labels(names),
         );
         self.emit(L::PLAN_SUMMARY, when, &TextDocument::from_markdown(summary));
+        self.summary = Some(summary.to_owned());
         self.text(
             Stage::Plan,
             TextLogLevel::INFO,
@@ -440,6 +457,32 @@ impl Logger {
         self.last_sim_time = Some(self.last_sim_time.map_or(f.time, |t| t.max(f.time)));
     }
 
+    /// Logs what is only known at the end (`search/history`) and says what the recording holds,
+    /// for its default blueprint.
+    pub(crate) fn wrap_up(&mut self) -> Contents {
+        let history = std::mem::take(&mut self.history);
+        if !history.is_empty() {
+            self.emit(
+                L::SEARCH_HISTORY,
+                When::Stage(Stage::Search),
+                &BarChart::new(history.as_slice()).with_color(finger_color(0)),
+            );
+        }
+        let replay = self.last_sim_time.is_some();
+        if let (true, Some(summary)) = (replay, self.summary.take()) {
+            // The file opens on `sim_time`, where the stage-only summary would be empty.
+            self.emit(
+                L::PLAN_SUMMARY,
+                When::StageSim(Stage::Replay, 0.0),
+                &TextDocument::from_markdown(summary),
+            );
+        }
+        Contents {
+            generations: !history.is_empty(),
+            replay,
+        }
+    }
+
     pub(crate) fn replay_verdict(&mut self, verdict: &str) {
         let when = When::StageSim(Stage::Replay, self.last_sim_time.unwrap_or(0.0));
         self.emit(
@@ -448,6 +491,28 @@ impl Logger {
             &TextLog::new(verdict).with_level(TextLogLevel::from(TextLogLevel::INFO)),
         );
     }
+}
+
+/// Radius of the boundary points, in scene units, scaled to the cloud: a third of the mean
+/// spacing of consecutive points (dense traced clouds draw as a thin line, not a smear), at most
+/// 0.4 % of the bounding-box diagonal (sparse clouds keep dots of a sensible size); a UI-point
+/// marker for a degenerate cloud.
+fn boundary_radius(points: &[Vec2]) -> Radius {
+    let r = (mean_spacing(points) / 3.0).min(0.004 * bbox_diagonal(points));
+    if r.is_finite() && r > 0.0 {
+        Radius::new_scene_units(r as f32)
+    } else {
+        Radius::new_ui_points(BOUNDARY_UI_RADIUS)
+    }
+}
+
+/// Mean distance between consecutive points of a closed cloud (0 for fewer than two).
+fn mean_spacing(points: &[Vec2]) -> f64 {
+    let n = points.len();
+    if n < 2 {
+        return 0.0;
+    }
+    (0..n).map(|i| (points[(i + 1) % n] - points[i]).norm()).sum::<f64>() / n as f64
 }
 
 fn bbox_diagonal(points: &[Vec2]) -> f64 {

@@ -4,10 +4,11 @@
 //! [`RrdRecorder`] implements [`Recorder`] and writes every stage to a recording whose entity
 //! paths and timelines ([`layout`]) are a public contract, documented in `recordings/README.md`:
 //! 1. [`RrdRecorder::create`] opens a temporary file next to the final path (a hidden
-//!    `.<stem>.<pid>-<n>.rrd.tmp`) and sends the default [`blueprint`];
+//!    `.<stem>.<pid>-<n>.rrd.tmp`);
 //! 2. every [`Recorder`] event logs its entities (static geometry through `log_static`, the rest
 //!    on the `stage`, `generation` or `sim_time` timeline);
-//! 3. [`RrdRecorder::finish`] flushes, writes the footer, syncs and renames the file into place;
+//! 3. [`RrdRecorder::finish`] sends the default [`blueprint`] chosen from what was logged
+//!    (GA generations, a replay), flushes, writes the footer, syncs and renames the file into place;
 //!    dropping an unfinished recorder removes the temporary file, so no partial `.rrd` ever
 //!    appears under the final name.
 //!
@@ -161,6 +162,23 @@ impl RrdRecorder {
         if let Some(e) = self.logger.error() {
             return Err(write_err(e));
         }
+        let contents = self.logger.wrap_up();
+        // Rerun 0.36.3 builds blueprint messages through an internal stream that obeys
+        // `RERUN=off` and panics when it is disabled; without Rerun enabled the recording has
+        // no blueprint.
+        if rerun::decide_logging_enabled(true) {
+            if let Some(stream) = self.logger.stream() {
+                blueprint::default_blueprint(contents)
+                    .send(
+                        stream,
+                        rerun::blueprint::BlueprintActivation {
+                            make_active: false,
+                            make_default: true,
+                        },
+                    )
+                    .map_err(|e| write_err(e.to_string()))?;
+            }
+        }
         self.logger.flush().map_err(write_err)?;
         self.logger.close();
         self.sink.finish().map_err(write_err)?;
@@ -178,19 +196,15 @@ impl RrdRecorder {
     }
 }
 
-/// A recording stream (always enabled) writing into `sink`, with the default blueprint.
+/// A recording stream (always enabled) writing into `sink`; the default blueprint is sent when
+/// the recording is finished, chosen from what it holds.
 fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, String> {
     // `into_args` + `RecordingStream::new` is what the builder's own sinks do, minus the
     // `RERUN=off` check: a recording asked for with `--save` is always written.
     let app = rerun::ApplicationId::try_new(app_id)
         .map_err(|e| format!("application id {app_id:?}: {e}"))?;
-    let mut builder = RecordingStreamBuilder::new(app);
-    // Rerun 0.36.3 builds blueprint messages through an internal stream that obeys `RERUN=off`
-    // and panics when it is disabled; without Rerun enabled the recording has no blueprint.
-    if rerun::decide_logging_enabled(true) {
-        builder = builder.with_default_blueprint(blueprint::default_blueprint());
-    }
-    let (_enabled, store_info, properties, batcher, hooks, blueprint) = builder.into_args();
+    let builder = RecordingStreamBuilder::new(app);
+    let (_enabled, store_info, properties, batcher, hooks, _blueprint) = builder.into_args();
     let stream = RecordingStream::new(
         store_info,
         properties,
@@ -199,9 +213,6 @@ fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, S
         Box::new(EncoderSink(sink.clone())),
     )
     .map_err(|e| e.to_string())?;
-    if let Some(b) = blueprint {
-        b.send(&stream).map_err(|e| e.to_string())?;
-    }
     Ok(stream)
 }
 
