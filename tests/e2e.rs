@@ -276,10 +276,17 @@ fn check_log_and_blueprint(rec: &Recording, shape: &str) {
         "{shape}: stage is a sequence"
     );
     let views: BTreeSet<&str> = rec.blueprint_views.iter().map(String::as_str).collect();
-    for v in ["2D", "TimeSeries", "TextLog", "TextDocument"] {
+    for v in ["2D", "TextLog", "TextDocument"] {
         assert!(
             views.contains(v),
             "{shape}: default blueprint lacks a {v} view (has {views:?})"
+        );
+    }
+    // No GA ran: no search view that would open empty (issue 13).
+    for v in ["TimeSeries", "BarChart"] {
+        assert!(
+            !views.contains(v),
+            "{shape}: default blueprint has an empty {v} view (has {views:?})"
         );
     }
 }
@@ -369,6 +376,17 @@ fn ga_recording_has_one_row_per_generation_and_monotone_best_margin() {
     );
     let reports = ga_generations(&caging_planner::input::builtin::polygon(), seed);
     assert!(reports.len() > 10, "the GA ran");
+    let views: BTreeSet<&str> = rec.blueprint_views.iter().map(String::as_str).collect();
+    for v in ["2D", "BarChart", "TimeSeries", "TextLog", "TextDocument"] {
+        assert!(views.contains(v), "GA blueprint lacks a {v} view (has {views:?})");
+    }
+    let history = rec.rows_of("search/history");
+    assert_eq!(history.len(), 1, "search/history: one bar chart");
+    assert_eq!(
+        history[0].time("stage"),
+        Some(Stage::Search.index()),
+        "search/history at the search stage"
+    );
     assert_eq!(rec.timelines.get("generation"), Some(&TimeType::Sequence));
     let indices: Vec<i64> = reports.iter().map(|r| r.index as i64).collect();
     assert_eq!(
