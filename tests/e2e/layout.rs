@@ -197,10 +197,17 @@ fn check_log_and_blueprint(rec: &Recording, shape: &str) {
         "{shape}: stage is a sequence"
     );
     let views: BTreeSet<&str> = rec.blueprint_views.iter().map(String::as_str).collect();
-    for v in ["2D", "TimeSeries", "TextLog", "TextDocument"] {
+    for v in ["2D", "TextLog", "TextDocument"] {
         assert!(
             views.contains(v),
             "{shape}: default blueprint lacks a {v} view (has {views:?})"
+        );
+    }
+    // No GA ran: no search view that would open empty (issue 13).
+    for v in ["TimeSeries", "BarChart"] {
+        assert!(
+            !views.contains(v),
+            "{shape}: default blueprint has an empty {v} view (has {views:?})"
         );
     }
 }
