@@ -28,8 +28,9 @@ pub struct Contents {
     pub replay: bool,
 }
 
-/// The layout a recording with `contents` opens in (sent as the application's default
-/// blueprint, so a layout the user has saved for the application still wins).
+/// The layout a recording with `contents` opens in (sent when the recording is finished, as the
+/// active and default blueprint: by then the viewer has made a heuristic layout, which a default
+/// alone would not replace).
 pub fn default_blueprint(contents: Contents) -> Blueprint {
     let scene = Spatial2DView::new("scene").with_origin("/").with_contents([
         "+ /shape/**",

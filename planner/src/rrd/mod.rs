@@ -171,8 +171,10 @@ impl RrdRecorder {
                 blueprint::default_blueprint(contents)
                     .send(
                         stream,
+                        // Active, not only default: by the time the end of the file is read the
+                        // viewer has made a heuristic layout, which a default would not replace.
                         rerun::blueprint::BlueprintActivation {
-                            make_active: false,
+                            make_active: true,
                             make_default: true,
                         },
                     )
