@@ -7,7 +7,8 @@ use super::file_dialog::FileDialog;
 use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
 use super::replay::{self, ReplayRun};
-use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
+use super::analysis::{analyse, analyse_cancellable, is_quick, Analysis};
+use super::session::{Session, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
@@ -41,6 +42,8 @@ pub struct ViewerApp {
     pub status: Option<Status>,
     job: Option<(u64, Job<Result<Analysis, String>>)>,
     replay_job: Option<(u64, Job<Result<ReplayRun, String>>)>,
+    /// Whether the last cancelled planning job's thread has returned (its planner stopped).
+    cancelled_plan: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     replay_playing: bool,
     serial: u64,
     dirty: bool,
@@ -81,6 +84,7 @@ impl ViewerApp {
             status,
             job: None,
             replay_job: None,
+            cancelled_plan: None,
             replay_playing: false,
             serial: 0,
             dirty: false,
@@ -98,12 +102,20 @@ impl ViewerApp {
         app
     }
 
-    /// The app eframe creates: settings from storage, `path` (a file or built-in name) if given.
-    pub fn from_creation_context(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> Self {
-        let settings: Settings = cc
+    /// The app eframe creates: settings from storage, `path` (a file or built-in name) and
+    /// `params` (the command line's) if given.
+    pub fn from_creation_context(
+        cc: &eframe::CreationContext<'_>,
+        path: Option<PathBuf>,
+        params: Option<caging_planner::plan::PlanParams>,
+    ) -> Self {
+        let mut settings: Settings = cc
             .storage
             .and_then(|s| eframe::get_value(s, STORAGE_KEY))
             .unwrap_or_default();
+        if let Some(p) = params {
+            settings.params = p;
+        }
         Self::build(
             settings,
             path.map(|p| ShapeSource::from_arg(&p)),
@@ -121,13 +133,23 @@ impl ViewerApp {
         self.job.is_some() || self.replay_job.is_some()
     }
 
+    /// Whether the thread of the last cancelled planning job has returned (`None`: nothing
+    /// was cancelled). Cancelling sets the job's [`caging_planner::search::CancelFlag`], so the
+    /// planner stops instead of running to its end.
+    pub fn cancelled_plan_stopped(&self) -> Option<bool> {
+        self.cancelled_plan
+            .as_ref()
+            .map(|f| f.load(std::sync::atomic::Ordering::Acquire))
+    }
+
     /// Plans the session's shape: on the UI thread when quick, else as a background job.
     fn replan(&mut self, ctx: Option<&egui::Context>) {
         self.dirty = false;
         self.serial += 1;
-        let params = self.settings.params.to_params();
+        let params = self.settings.params.clone();
         if let Some((_, job)) = self.job.take() {
             job.cancel();
+            self.cancelled_plan = Some(job.finished());
         }
         match ctx {
             Some(ctx) if !is_quick(&params) => {
@@ -135,8 +157,8 @@ impl ViewerApp {
                 let total = params.ga.generations
                     * 2
                     * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
-                let job = Job::spawn("planning", total, ctx, move |tick| {
-                    analyse(&shape, &params, Some(tick))
+                let job = Job::spawn("planning", total, ctx, move |tick, cancel| {
+                    analyse_cancellable(&shape, &params, Some(tick), cancel)
                 });
                 self.job = Some((self.serial, job));
             }
@@ -171,14 +193,14 @@ impl ViewerApp {
     fn run_replay(&mut self, ctx: Option<&egui::Context>) {
         let (shape, params, controls) = (
             self.session.shape.clone(),
-            self.settings.params.to_params(),
+            self.settings.params.clone(),
             self.settings.replay.clone(),
         );
         self.session.replay = None;
         self.replay_playing = false;
         match ctx {
             Some(ctx) => {
-                let job = Job::spawn("replaying", 0, ctx, move |_tick| {
+                let job = Job::spawn("replaying", 0, ctx, move |_tick, _cancel| {
                     replay::run(&shape, &params, &controls)
                 });
                 self.replay_job = Some((self.serial, job));
@@ -278,6 +300,7 @@ impl ViewerApp {
             Command::CancelJob => {
                 if let Some((_, job)) = self.job.take() {
                     job.cancel();
+                    self.cancelled_plan = Some(job.finished());
                     self.info("planning cancelled; the previous plan stays".into());
                 }
                 if let Some((_, job)) = self.replay_job.take() {
@@ -342,7 +365,7 @@ impl ViewerApp {
             },
             ExportKind::Recording => export::export_recording(
                 &self.session.shape,
-                &self.settings.params.to_params(),
+                &self.settings.params.clone(),
                 &path,
             ),
             ExportKind::CanvasPng => return self.export_png(path, ctx),
@@ -378,7 +401,7 @@ impl ViewerApp {
         ));
         match export::export_recording(
             &self.session.shape,
-            &self.settings.params.to_params(),
+            &self.settings.params.clone(),
             &path,
         ) {
             Ok(()) => match std::process::Command::new(&rerun).arg(&path).spawn() {
@@ -512,7 +535,7 @@ impl ViewerApp {
                     panels::shapes_panel(ui, &self.session.source, &mut commands);
                     ui.separator();
                     if panels::params_panel(ui, &mut self.settings) {
-                        if is_quick(&self.settings.params.to_params()) {
+                        if is_quick(&self.settings.params.clone()) {
                             commands.push(Command::Replan);
                         } else {
                             self.dirty = true;
