@@ -4,6 +4,8 @@
 
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
+/// `caging plan … --dim 3` (issue 12).
+mod plan3d;
 
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, Output, TempDir};

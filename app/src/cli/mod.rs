@@ -10,6 +10,7 @@ mod bench;
 mod common;
 mod export;
 mod plan;
+mod plan3d;
 mod replay;
 mod view;
 
@@ -112,6 +113,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
     };
     let result = match cli.command {
         None => view::open_default(out, err),
+        Some(Command::Plan(a)) if plan3d::is_spatial(&a) => plan3d::run(&args, out),
         Some(Command::Plan(a)) => plan::run(a, out),
         Some(Command::Bench(a)) => bench::run(a, out, err),
         Some(Command::Replay(a)) => replay::run_replay(a, out),

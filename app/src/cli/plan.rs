@@ -11,9 +11,14 @@ use std::path::PathBuf;
 /// Arguments of `caging plan`.
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// Shape file (.json outline or dataset, .png mask) or built-in name (polygon, rectangle, cylinder).
+    /// Shape file (.json outline or dataset, .png mask; .obj/.stl mesh: 3D) or built-in name
+    /// (polygon, rectangle, cylinder; box: 3D).
     #[arg(default_value = "polygon")]
     pub shape: String,
+    /// 2 or 3; default: 3 for .obj/.stl meshes and `box`, else 2. In 3D the defaults are 200
+    /// pivots and 4 to 6 fingers.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=3))]
+    pub dim: Option<u8>,
     #[command(flatten)]
     pub flags: PlanFlags,
     /// Print the `caging.plan/1` JSON instead of the table.

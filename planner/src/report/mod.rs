@@ -1,9 +1,11 @@
 //! What a plan reports to people and programs: the `caging.plan/1` JSON (DESIGN §9), written
-//! and read through one set of serde types ([`json`]), and the markdown summary and text table
+//! and read through one set of serde types ([`json`]; 3D plans: `caging.plan3d/1`, [`plan3d`]), and the markdown summary and text table
 //! ([`text`]).
 
 pub mod json;
+pub mod plan3d;
 mod text;
 
 pub use json::{plan_json, PlanJson, PLAN_SCHEMA};
+pub use plan3d::{plan3d_json, plan3d_table, Plan3dJson, PLAN3D_SCHEMA};
 pub use text::{plan_table, summary_markdown};
