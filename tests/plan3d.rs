@@ -342,3 +342,66 @@ fn bad_meshes_exit_2_with_one_line_and_no_file() {
     let out = caging(&["plan", "box", "--scatter", "pairwise"]);
     assert_eq!(out.code, 2, "{}", out.stderr);
 }
+
+/// `--save` writes a 3D recording (DESIGN §5 `world/*`): the object's mesh, the fingers and
+/// their hull as the JSON has them, the certificate surface (six triangles per face, each
+/// corner a deepest point), the GA's scalars on `generation`, and a 3D view in the blueprint.
+#[test]
+fn a_3d_recording_reads_back_as_the_json_says() {
+    use caging_e2e::rrd::Recording;
+    let dir = TempDir::new("plan3d-rrd");
+    let file = dir.join("cube.rrd");
+    let cube = mesh("cube.obj");
+    let args = [cube.as_str(), "--pivots", "60", "--solver", "ga", "--max-fingers", "5"];
+    let json = plan_json(&args);
+    let mut all = vec!["plan"];
+    all.extend_from_slice(&args);
+    all.extend(["--save", file.to_str().unwrap()]);
+    let out = caging(&all);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(dir.files(), ["cube.rrd"]);
+    let rec = Recording::read(&file).unwrap();
+    let entities = rec.entities();
+    for e in [
+        "world/object",
+        "world/hull",
+        "world/pivots",
+        "world/fingers",
+        "world/finger_hull",
+        "cspace/certificate",
+        "cspace/deepest",
+        "plan/summary",
+        "search/best_margin",
+    ] {
+        assert!(entities.contains(e), "{e} in {entities:?}");
+    }
+    assert!(rec.blueprint_views.iter().any(|v| v == "3D"), "{:?}", rec.blueprint_views);
+    let object = rec.only("world/object");
+    assert!(object.is_static);
+    assert_eq!(object.mesh_positions().len(), 8, "cube.obj's eight corners");
+    let r = &json["result"];
+    let fingers = rec.only("world/fingers");
+    assert_eq!(fingers.time("stage"), Some(caging_planner::recorder::Stage::Plan.index()));
+    let logged = fingers.positions3d();
+    let want: Vec<V3> = r["fingers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| v3(&f["position"]))
+        .collect();
+    assert_eq!(logged.len(), want.len());
+    for (a, b) in logged.iter().zip(&want) {
+        assert!((0..3).all(|k| (f64::from(a[k]) - b[k]).abs() < 1e-6), "{a:?} vs {b:?}");
+    }
+    let hull = rec.only("world/finger_hull").strips3d();
+    assert_eq!(hull.len(), r["edges"].as_array().unwrap().len());
+    let faces = r["faces"].as_array().unwrap();
+    let surface = rec.only("cspace/certificate").mesh_positions();
+    assert_eq!(surface.len(), 18 * faces.len(), "six triangles per face");
+    let deepest = rec.only("cspace/deepest").positions3d();
+    for (p, f) in deepest.iter().zip(faces) {
+        let q = v3(&f["point"]);
+        assert!((0..3).all(|k| (f64::from(p[k]) - q[k]).abs() < 1e-6));
+        assert!(surface.contains(p), "each face's deepest point is a surface corner");
+    }
+}

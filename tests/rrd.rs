@@ -215,6 +215,30 @@ impl Row {
             .collect()
     }
 
+    /// `Points3D:positions`.
+    pub fn positions3d(&self) -> Vec<[f32; 3]> {
+        decode::<components::Position3D>(self, "Points3D:positions")
+            .into_iter()
+            .map(|p| p.0 .0)
+            .collect()
+    }
+
+    /// `Mesh3D:vertex_positions`.
+    pub fn mesh_positions(&self) -> Vec<[f32; 3]> {
+        decode::<components::Position3D>(self, "Mesh3D:vertex_positions")
+            .into_iter()
+            .map(|p| p.0 .0)
+            .collect()
+    }
+
+    /// `LineStrips3D:strips`.
+    pub fn strips3d(&self) -> Vec<Vec<[f32; 3]>> {
+        decode::<components::LineStrip3D>(self, "LineStrips3D:strips")
+            .into_iter()
+            .map(|s| s.0.into_iter().map(|v| v.0).collect())
+            .collect()
+    }
+
     /// `LineStrips2D:strips`.
     pub fn strips(&self) -> Vec<Vec<[f32; 2]>> {
         decode::<components::LineStrip2D>(self, "LineStrips2D:strips")

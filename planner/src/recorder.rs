@@ -8,6 +8,8 @@
 //! attempts), so nothing below the pipeline depends on this module, and this module depends
 //! only on the data types of the stages below it.
 
+use crate::spatial::etplanning::SpatialPlan;
+use crate::spatial::mesh::Solid;
 use crate::boundary::BoundaryCloud;
 use crate::convexify::Convexified;
 use crate::etplanning::{Attempt, AttemptObserver};
@@ -111,6 +113,8 @@ pub trait Recorder: AttemptObserver {
     fn replay_frame(&mut self, _frame: &ReplayFrame) {}
     /// The replay's verdict.
     fn replay_verdict(&mut self, _verdict: &str) {}
+    /// A finished 3D plan ([`crate::spatial::etplanning::plan_spatial`]) of `solid`.
+    fn spatial_plan(&mut self, _solid: &Solid, _plan: &SpatialPlan) {}
 }
 
 impl Recorder for () {}
@@ -164,5 +168,9 @@ impl Recorder for Tee<'_> {
     fn replay_verdict(&mut self, v: &str) {
         self.0.replay_verdict(v);
         self.1.replay_verdict(v);
+    }
+    fn spatial_plan(&mut self, s: &Solid, p: &SpatialPlan) {
+        self.0.spatial_plan(s, p);
+        self.1.spatial_plan(s, p);
     }
 }

@@ -561,12 +561,8 @@ fn certificate_agrees_with_a_voxel_flood_fill() {
 /// built-ins: the GA's `gmax` is at least 85 % of the exhaustive one (the ratios are printed;
 /// measured: 1 on every asset but `sphere_smooth`, whose sparse pivots leave local optima one
 /// finger move cannot leave) and its least-scatter set above `0.5 gmax` is a valid candidate no
-/// worse than 10 % in scatter. Slow without optimisation: runs with `--release`.
+/// worse than 10 % in scatter. About 16 s in `cargo test` (the planner builds at opt-level 2).
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "slow in debug builds: cargo test --release"
-)]
 fn ga_matches_exhaustive_at_40_pivots_4_fingers() {
     let mut solids: Vec<Solid> = std::fs::read_dir(ASSETS)
         .unwrap()
@@ -630,12 +626,8 @@ fn ga_matches_exhaustive_at_40_pivots_4_fingers() {
 
 /// GA against its own best of ten long runs (other seeds, up to 400 generations and 75 without
 /// improvement) at N = 200, n = 6, on the box and the cylinder: the default run reaches 95 %.
-/// Slow without optimisation: runs with `--release`.
+/// About 7 s in `cargo test`.
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "slow in debug builds: cargo test --release"
-)]
 fn ga_matches_its_best_long_run_at_200_pivots_6_fingers() {
     for name in ["box", "cylinder"] {
         let a = hull(&Solid::builtin(name).unwrap());

@@ -8,10 +8,11 @@
 //! 3. the mesh is read and validated (bad input: exit 2, one line naming the file), planned by
 //!    [`plan_spatial`] on its convex hull, and printed as a table or `caging.plan3d/1`.
 
-use super::common::with_recorder;
 use super::plan::PlanArgs;
 use super::{CliError, CliResult, EXIT_BAD_INPUT, EXIT_NO_CAGE, EXIT_OK};
+use caging_planner::recorder::Recorder;
 use caging_planner::report::{plan3d_json, plan3d_table};
+use caging_planner::rrd::RrdRecorder;
 use caging_planner::spatial::etplanning::{plan_spatial, SpatialParams, SpatialPlanError};
 use caging_planner::spatial::mesh::{load_solid, Solid};
 use caging_planner::spatial::pivots::PivotParams;
@@ -161,7 +162,7 @@ pub fn run(argv: &[OsString], out: &mut dyn Write) -> CliResult {
     let Command3d::Plan(args) = cli.command;
     let solid = load_solid_arg(&args.shape)?;
     let params = args.to_params()?;
-    let plan = with_recorder(args.save.as_ref(), "caging_plan3d", |rec| {
+    let plan = with_spatial_recorder(args.save.as_deref(), |rec| {
         plan_spatial(&solid, &params, rec).map_err(|e| plan3d_error(&args.shape, &e))
     })?;
     if args.json {
@@ -176,6 +177,24 @@ pub fn run(argv: &[OsString], out: &mut dyn Write) -> CliResult {
     } else {
         EXIT_NO_CAGE
     })
+}
+
+/// Runs `work` with a 3D recording when `save` is given (written atomically, with the 3D
+/// blueprint), otherwise with the no-op recorder.
+fn with_spatial_recorder<T>(
+    save: Option<&Path>,
+    work: impl FnOnce(&mut dyn Recorder) -> Result<T, CliError>,
+) -> Result<T, CliError> {
+    match save {
+        None => work(&mut ()),
+        Some(path) => {
+            let mut rec = RrdRecorder::create_spatial(path, "caging_plan3d")
+                .map_err(CliError::failure)?;
+            let value = work(&mut rec)?;
+            rec.finish().map_err(CliError::failure)?;
+            Ok(value)
+        }
+    }
 }
 
 /// A planning error as the command line reports it (mesh errors already name the file).

@@ -19,6 +19,7 @@ pub mod layout;
 mod log;
 pub mod palette;
 mod sink;
+pub mod spatial;
 
 pub use palette::finger_color;
 
@@ -99,6 +100,19 @@ impl RrdRecorder {
     /// Starts a recording that will appear at `path` when [finished](Self::finish); until then it
     /// is written to a temporary file in the same directory. `app_id` is Rerun's application id.
     pub fn create(path: &Path, app_id: &str) -> Result<Self, RecordingError> {
+        Self::create_with_blueprint(path, app_id, blueprint::default_blueprint)
+    }
+
+    /// A 3D recording ([`RrdRecorder::create`] with [`spatial::spatial_blueprint`]).
+    pub fn create_spatial(path: &Path, app_id: &str) -> Result<Self, RecordingError> {
+        Self::create_with_blueprint(path, app_id, spatial::spatial_blueprint)
+    }
+
+    fn create_with_blueprint(
+        path: &Path,
+        app_id: &str,
+        make_blueprint: fn() -> rerun::blueprint::Blueprint,
+    ) -> Result<Self, RecordingError> {
         if path.is_dir() {
             return Err(RecordingError::BadPath(path.to_path_buf()));
         }
@@ -114,7 +128,7 @@ impl RrdRecorder {
         let opened = SinkState::new(file)
             .map_err(|e| write_err(e.to_string()))
             .and_then(|sink| {
-                let stream = open_stream(app_id, &sink).map_err(write_err)?;
+                let stream = open_stream(app_id, &sink, make_blueprint).map_err(write_err)?;
                 Ok((sink, stream))
             });
         match opened {
@@ -179,7 +193,11 @@ impl RrdRecorder {
 }
 
 /// A recording stream (always enabled) writing into `sink`, with the default blueprint.
-fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, String> {
+fn open_stream(
+    app_id: &str,
+    sink: &Arc<SinkState>,
+    make_blueprint: fn() -> rerun::blueprint::Blueprint,
+) -> Result<RecordingStream, String> {
     // `into_args` + `RecordingStream::new` is what the builder's own sinks do, minus the
     // `RERUN=off` check: a recording asked for with `--save` is always written.
     let app = rerun::ApplicationId::try_new(app_id)
@@ -188,7 +206,7 @@ fn open_stream(app_id: &str, sink: &Arc<SinkState>) -> Result<RecordingStream, S
     // Rerun 0.36.3 builds blueprint messages through an internal stream that obeys `RERUN=off`
     // and panics when it is disabled; without Rerun enabled the recording has no blueprint.
     if rerun::decide_logging_enabled(true) {
-        builder = builder.with_default_blueprint(blueprint::default_blueprint());
+        builder = builder.with_default_blueprint(make_blueprint());
     }
     let (_enabled, store_info, properties, batcher, hooks, blueprint) = builder.into_args();
     let stream = RecordingStream::new(
@@ -251,5 +269,8 @@ impl Recorder for RrdRecorder {
     }
     fn replay_verdict(&mut self, verdict: &str) {
         self.logger.replay_verdict(verdict);
+    }
+    fn spatial_plan(&mut self, solid: &crate::spatial::mesh::Solid, plan: &crate::spatial::etplanning::SpatialPlan) {
+        self.logger.spatial_plan(solid, plan);
     }
 }

@@ -260,7 +260,7 @@ pub fn plan_spatial(
     };
     let a = problem.polytope();
     let total = start.elapsed().as_secs_f64() * 1e3;
-    Ok(SpatialPlan {
+    let plan = SpatialPlan {
         object: ObjectInfo {
             name: solid.name().to_string(),
             units: solid.units().to_string(),
@@ -288,5 +288,7 @@ pub fn plan_spatial(
             search: total - prepared,
             total,
         },
-    })
+    };
+    rec.spatial_plan(solid, &plan);
+    Ok(plan)
 }
