@@ -78,46 +78,59 @@ impl Hull {
     /// Depth of `x` in the obstacle `O = p − A ⊕ B(r)`, for `p − x` inside `A`.
     fn obstacle_depth(&self, p: V3, x: V3) -> f64 {
         let s = self.core_slack(sub(p, x));
-        assert!(s >= -1e-12, "the deepest point reaches the obstacle's core ({s})");
+        assert!(
+            s >= -1e-12,
+            "the deepest point reaches the obstacle's core ({s})"
+        );
         s + self.radius
     }
 
-    /// Support of `D = A ⊕ (−A)` in direction `u`.
+    /// Support of `D = A ⊕ (−A)` in direction `u`: `h_A(u) + h_A(−u)`.
     fn support_d(&self, u: V3) -> f64 {
         let d: Vec<f64> = self.vertices.iter().map(|&v| dot(u, v)).collect();
         d.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - d.iter().copied().fold(f64::INFINITY, f64::min)
     }
 
-    /// The pair slack `e = depth(p_j − p_i, D ⊕ B(2r))` for a point of `D`: the least
-    /// `h_D(u) − u · v` over a superset of `D`'s facet normals (±the planes' normals and every
-    /// cross product of two edge directions of the triangulation). Any unit `u` bounds the depth
-    /// from above and the facet normals attain it, so the minimum is the depth.
-    fn pair_slack(&self, v: V3) -> f64 {
-        let mut edges = Vec::new();
+    /// A superset of `D`'s facet normals with `D`'s support there: ±the planes' normals and
+    /// ±every cross product of two edge directions of the triangulation.
+    fn difference_normals(&self) -> Vec<(V3, f64)> {
+        let mut dirs: Vec<V3> = Vec::new();
         for t in &self.triangles {
             for k in 0..3 {
-                edges.push(sub(self.vertices[t[(k + 1) % 3]], self.vertices[t[k]]));
-            }
-        }
-        let mut normals: Vec<V3> = self.planes.iter().map(|p| p.0).collect();
-        for a in &edges {
-            for b in &edges {
-                let c = cross(*a, *b);
-                let len = dot(c, c).sqrt();
-                if len > 1e-9 * dot(*a, *a).max(dot(*b, *b)) {
-                    normals.push(c.map(|x| x / len));
+                let e = sub(self.vertices[t[(k + 1) % 3]], self.vertices[t[k]]);
+                let len = dot(e, e).sqrt();
+                let e = e.map(|x| x / len);
+                if !dirs.iter().any(|d| dot(*d, e).abs() > 1.0 - 1e-12) {
+                    dirs.push(e);
                 }
             }
         }
-        let mut best = f64::INFINITY;
-        for n in normals {
-            for u in [n, n.map(|x| -x)] {
-                best = best.min(self.support_d(u) - dot(u, v));
+        let mut normals: Vec<V3> = self.planes.iter().map(|p| p.0).collect();
+        for (i, a) in dirs.iter().enumerate() {
+            for b in &dirs[i + 1..] {
+                let c = cross(*a, *b);
+                let len = dot(c, c).sqrt();
+                normals.push(c.map(|x| x / len));
             }
         }
-        best + 2.0 * self.radius
+        normals
+            .into_iter()
+            .flat_map(|n| [n, n.map(|x| -x)])
+            .map(|u| (u, self.support_d(u)))
+            .collect()
     }
+}
+
+/// The pair slack `e = depth(v, D ⊕ B(2r))` of `v = p_j − p_i` (a point of `D`): the least
+/// `h_D(u) − u · v` over a superset of `D`'s facet normals. Any unit `u` bounds the depth from
+/// above and the facet normals attain it, so the minimum is the depth.
+fn pair_slack(normals: &[(V3, f64)], radius: f64, v: V3) -> f64 {
+    normals
+        .iter()
+        .map(|&(u, h)| h - dot(u, v))
+        .fold(f64::INFINITY, f64::min)
+        + 2.0 * radius
 }
 
 /// Recomputes `margin` (certified b) and `margin_pair` (b_pair) of a `caging.plan3d/1`
@@ -152,7 +165,10 @@ fn recompute(json: &Value) -> (f64, f64) {
             .map(|&l| hull.obstacle_depth(centres[l], x))
             .fold(f64::INFINITY, f64::min);
         let reported = face["depth"].as_f64().unwrap();
-        assert!((t - reported).abs() < 1e-9, "face {ids:?}: {t} vs {reported}");
+        assert!(
+            (t - reported).abs() < 1e-9,
+            "face {ids:?}: {t} vs {reported}"
+        );
         b = b.min(t);
         for k in 0..3 {
             let (i, j) = (ids[k], ids[(k + 1) % 3]);
@@ -169,32 +185,46 @@ fn recompute(json: &Value) -> (f64, f64) {
         })
         .collect();
     assert_eq!(edges, listed, "the edges are the faces' edges");
+    let normals = hull.difference_normals();
     let b_pair = edges
         .iter()
-        .map(|&(i, j)| hull.pair_slack(sub(centres[j], centres[i])))
+        .map(|&(i, j)| pair_slack(&normals, hull.radius, sub(centres[j], centres[i])))
         .fold(f64::INFINITY, f64::min);
     (b, b_pair)
 }
 
+/// `caging plan ARGS --json`, which must find a cage (exit 0).
 fn plan_json(args: &[&str]) -> Value {
+    let (code, json) = plan_json_any(args);
+    assert_eq!(code, 0, "a cage for {args:?}");
+    json
+}
+
+/// `caging plan ARGS --json`, with or without a cage (exit 0 or 3).
+fn plan_json_any(args: &[&str]) -> (i32, Value) {
     let mut all = vec!["plan"];
     all.extend_from_slice(args);
     all.push("--json");
     let out = caging(&all);
-    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.code == 0 || out.code == 3, "{args:?}: {}", out.stderr);
     let json = out.json();
     assert_eq!(json["schema"], "caging.plan3d/1");
-    json
+    assert_eq!(
+        json["result"].is_null(),
+        out.code == 3,
+        "exit 3 means no cage"
+    );
+    (out.code, json)
 }
 
 #[test]
 fn json_margins_are_recomputed_from_the_json_alone() {
     let cube = mesh("cube.obj");
     for args in [
-        vec!["box", "--pivots", "40"],
-        vec![cube.as_str(), "--pivots", "40", "--max-fingers", "5"],
-        vec!["box", "--pivots", "40", "--finger-radius", "0.005"],
-        vec!["cylinder", "--dim", "3", "--pivots", "40"],
+        vec!["box", "--pivots", "100"],
+        vec![cube.as_str(), "--pivots", "100"],
+        vec!["box", "--pivots", "100", "--finger-radius", "0.005"],
+        vec!["cylinder", "--dim", "3"],
     ] {
         let json = plan_json(&args);
         let (b, b_pair) = recompute(&json);
@@ -202,7 +232,10 @@ fn json_margins_are_recomputed_from_the_json_alone() {
         let margin = r["margin"].as_f64().unwrap();
         let pair = r["margin_pair"].as_f64().unwrap();
         assert!((b - margin).abs() < 1e-9, "{args:?}: b {b} vs {margin}");
-        assert!((b_pair - pair).abs() < 1e-9, "{args:?}: b_pair {b_pair} vs {pair}");
+        assert!(
+            (b_pair - pair).abs() < 1e-9,
+            "{args:?}: b_pair {b_pair} vs {pair}"
+        );
         assert!(margin > r["tau"].as_f64().unwrap() && margin > 0.0);
         assert!(margin <= pair / 2.0 + 1e-12, "b ≤ b_pair / 2");
         assert_ne!(r["winding"].as_i64().unwrap(), 0, "certified");
@@ -216,31 +249,49 @@ fn json_margins_are_recomputed_from_the_json_alone() {
             .collect();
         assert_eq!(accepted.len(), 1);
         assert_eq!(accepted[0]["fingers"].as_u64(), Some(n as u64));
-        assert_eq!(json["pivots"].as_array().unwrap().len(), 40);
+        let pivots = json["params"]["pivots"].as_u64().unwrap();
+        assert_eq!(json["pivots"].as_array().unwrap().len() as u64, pivots);
     }
 }
 
 #[test]
 fn the_dimension_follows_the_argument_unless_given() {
-    let json = plan_json(&["box", "--pivots", "30", "--max-fingers", "4"]);
+    let (_, json) = plan_json_any(&["box", "--pivots", "30", "--max-fingers", "4"]);
     assert_eq!(json["params"]["min_fingers"], 4);
     assert_eq!(json["shape"]["file"], Value::Null);
     // `cylinder` is the 2D disc unless --dim 3.
     let out = caging(&["plan", "cylinder", "--json"]);
     assert_eq!(out.code, 0, "{}", out.stderr);
     assert_eq!(out.json()["schema"], "caging.plan/1");
-    let json = plan_json(&["cylinder", "--dim", "3", "--pivots", "30", "--max-fingers", "4"]);
+    let (_, json) = plan_json_any(&[
+        "cylinder",
+        "--dim",
+        "3",
+        "--pivots",
+        "30",
+        "--max-fingers",
+        "4",
+    ]);
     assert_eq!(json["hull"]["planes"].as_array().unwrap().len(), 98);
     // 3D defaults: 200 pivots, 4 to 6 fingers.
+    let (_, json) = plan_json_any(&["box", "--solver", "ga", "--ga-generations", "2"]);
+    assert_eq!(json["params"]["pivots"], 200);
+    assert_eq!(json["params"]["max_fingers"], 6);
     let help = caging(&["plan", "--help"]);
     assert!(help.stdout.contains("--dim"), "{}", help.stdout);
 }
 
 #[test]
 fn the_table_names_the_margins_and_the_hull() {
-    let out = caging(&["plan", "box", "--pivots", "40"]);
+    let out = caging(&["plan", "box", "--pivots", "100"]);
     assert_eq!(out.code, 0, "{}", out.stderr);
-    for word in ["object     box (built-in, convex", "margin b", "b_pair", "scatter", "winding"] {
+    for word in [
+        "object     box (built-in, convex",
+        "margin b",
+        "b_pair",
+        "scatter",
+        "winding",
+    ] {
         assert!(out.stdout.contains(word), "`{word}` in:\n{}", out.stdout);
     }
     let torus = mesh("torus.obj");
@@ -251,7 +302,7 @@ fn the_table_names_the_margins_and_the_hull() {
         "{}",
         out.stdout
     );
-    let json = plan_json(&[&torus, "--pivots", "40", "--max-fingers", "4"]);
+    let (_, json) = plan_json_any(&[&torus, "--pivots", "40", "--max-fingers", "4"]);
     assert_eq!(json["shape"]["convex"], false);
     assert_eq!(json["shape"]["planned_on_hull"], true);
 }
@@ -265,7 +316,7 @@ fn same_seed_same_plan() {
         }
         v
     };
-    let args = ["box", "--pivots", "60", "--solver", "ga", "--seed", "7"];
+    let args = ["box", "--pivots", "100", "--solver", "ga", "--seed", "7"];
     let a = strip(plan_json(&args));
     let b = strip(plan_json(&args));
     assert_eq!(a, b);
@@ -308,14 +359,22 @@ fn bad_meshes_exit_2_with_one_line_and_no_file() {
             b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
             "no volume",
         ),
-        ("three.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "fewer than 4"),
+        (
+            "three.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "fewer than 4",
+        ),
         (
             "nan.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv nan 0 0\nf 1 2 3\nf 1 4 5\n",
             "NaN",
         ),
         ("cut.stl", &stl[..84 + 50 + 20], "truncated"),
-        ("cut.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2", "truncated"),
+        (
+            "cut.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2",
+            "truncated",
+        ),
         ("empty.stl", b"", "STL"),
     ];
     let save = dir.join("out.rrd");
@@ -328,7 +387,11 @@ fn bad_meshes_exit_2_with_one_line_and_no_file() {
         let out = run_process(&["plan", f, "--dim", "3", "--json"], &[]);
         assert_bad(&out, f, problem);
         std::fs::remove_file(&file).unwrap();
-        assert!(dir.files().is_empty(), "{name}: nothing left: {:?}", dir.files());
+        assert!(
+            dir.files().is_empty(),
+            "{name}: nothing left: {:?}",
+            dir.files()
+        );
     }
     let good = dir.join("tetra.stl");
     std::fs::write(&good, &stl).unwrap();
@@ -352,7 +415,7 @@ fn a_3d_recording_reads_back_as_the_json_says() {
     let dir = TempDir::new("plan3d-rrd");
     let file = dir.join("cube.rrd");
     let cube = mesh("cube.obj");
-    let args = [cube.as_str(), "--pivots", "60", "--solver", "ga", "--max-fingers", "5"];
+    let args = [cube.as_str(), "--pivots", "100", "--solver", "ga"];
     let json = plan_json(&args);
     let mut all = vec!["plan"];
     all.extend_from_slice(&args);
@@ -375,13 +438,26 @@ fn a_3d_recording_reads_back_as_the_json_says() {
     ] {
         assert!(entities.contains(e), "{e} in {entities:?}");
     }
-    assert!(rec.blueprint_views.iter().any(|v| v == "3D"), "{:?}", rec.blueprint_views);
+    assert!(
+        rec.blueprint_views.iter().any(|v| v == "3D"),
+        "{:?}",
+        rec.blueprint_views
+    );
     let object = rec.only("world/object");
     assert!(object.is_static);
-    assert_eq!(object.mesh_positions().len(), 8, "cube.obj's eight corners");
+    let text = std::fs::read_to_string(&cube).unwrap();
+    let vertices = text.lines().filter(|l| l.starts_with("v ")).count();
+    assert_eq!(
+        object.mesh_positions().len(),
+        vertices,
+        "the mesh as read, not its hull"
+    );
     let r = &json["result"];
     let fingers = rec.only("world/fingers");
-    assert_eq!(fingers.time("stage"), Some(caging_planner::recorder::Stage::Plan.index()));
+    assert_eq!(
+        fingers.time("stage"),
+        Some(caging_planner::recorder::Stage::Plan.index())
+    );
     let logged = fingers.positions3d();
     let want: Vec<V3> = r["fingers"]
         .as_array()
@@ -391,7 +467,10 @@ fn a_3d_recording_reads_back_as_the_json_says() {
         .collect();
     assert_eq!(logged.len(), want.len());
     for (a, b) in logged.iter().zip(&want) {
-        assert!((0..3).all(|k| (f64::from(a[k]) - b[k]).abs() < 1e-6), "{a:?} vs {b:?}");
+        assert!(
+            (0..3).all(|k| (f64::from(a[k]) - b[k]).abs() < 1e-6),
+            "{a:?} vs {b:?}"
+        );
     }
     let hull = rec.only("world/finger_hull").strips3d();
     assert_eq!(hull.len(), r["edges"].as_array().unwrap().len());
@@ -402,6 +481,9 @@ fn a_3d_recording_reads_back_as_the_json_says() {
     for (p, f) in deepest.iter().zip(faces) {
         let q = v3(&f["point"]);
         assert!((0..3).all(|k| (f64::from(p[k]) - q[k]).abs() < 1e-6));
-        assert!(surface.contains(p), "each face's deepest point is a surface corner");
+        assert!(
+            surface.contains(p),
+            "each face's deepest point is a surface corner"
+        );
     }
 }

@@ -8,8 +8,6 @@
 //! attempts), so nothing below the pipeline depends on this module, and this module depends
 //! only on the data types of the stages below it.
 
-use crate::spatial::etplanning::SpatialPlan;
-use crate::spatial::mesh::Solid;
 use crate::boundary::BoundaryCloud;
 use crate::convexify::Convexified;
 use crate::etplanning::{Attempt, AttemptObserver};
@@ -20,6 +18,8 @@ use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
+use crate::spatial::etplanning::SpatialPlan;
+use crate::spatial::mesh::Solid;
 
 /// Pipeline stages, in the order the pipeline runs them; the `stage` timeline of the
 /// recordings counts them, and the viewer steps through the same names.

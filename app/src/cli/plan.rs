@@ -34,8 +34,7 @@ pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&args.shape)?;
     let params = args.flags.to_params()?;
     let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
-        plan_with_recorder(&shape, &params, rec)
-            .map_err(|e| plan_error(&args.shape, &e))
+        plan_with_recorder(&shape, &params, rec).map_err(|e| plan_error(&args.shape, &e))
     })?;
     if args.json {
         let text = serde_json::to_string_pretty(&plan_json(&report)).map_err(CliError::failure)?;

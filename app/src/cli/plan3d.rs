@@ -166,8 +166,7 @@ pub fn run(argv: &[OsString], out: &mut dyn Write) -> CliResult {
         plan_spatial(&solid, &params, rec).map_err(|e| plan3d_error(&args.shape, &e))
     })?;
     if args.json {
-        let text =
-            serde_json::to_string_pretty(&plan3d_json(&plan)).map_err(CliError::failure)?;
+        let text = serde_json::to_string_pretty(&plan3d_json(&plan)).map_err(CliError::failure)?;
         writeln!(out, "{text}")?;
     } else {
         write!(out, "{}", plan3d_table(&plan))?;
@@ -188,8 +187,8 @@ fn with_spatial_recorder<T>(
     match save {
         None => work(&mut ()),
         Some(path) => {
-            let mut rec = RrdRecorder::create_spatial(path, "caging_plan3d")
-                .map_err(CliError::failure)?;
+            let mut rec =
+                RrdRecorder::create_spatial(path, "caging_plan3d").map_err(CliError::failure)?;
             let value = work(&mut rec)?;
             rec.finish().map_err(CliError::failure)?;
             Ok(value)

@@ -77,6 +77,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
         writeln!(err, "caging: no display (DISPLAY/WAYLAND_DISPLAY unset): planning the default shape headless; `caging view --screenshot F.png` renders the viewer")?;
         let args = super::plan::PlanArgs {
             shape: "polygon".into(),
+            dim: None,
             flags: default_flags(),
             json: false,
             save: None,

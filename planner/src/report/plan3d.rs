@@ -360,8 +360,7 @@ pub fn plan3d_table(plan: &SpatialPlan) -> String {
             "{:>8} {:>11} {:>14} {:>14} {:>9} {:>10.3}\n",
             a.fingers,
             a.solver.name(),
-            a.global_max
-                .map_or("none".into(), |g| format!("{g:.6}")),
+            a.global_max.map_or("none".into(), |g| format!("{g:.6}")),
             a.tau.map_or("-".into(), |t| format!("{t:.6}")),
             if a.accepted { "yes" } else { "no" },
             a.millis
@@ -388,9 +387,7 @@ fn result_table(r: &SpatialResult, u: &str) -> String {
             f.pivot, p.x, p.y, p.z, n.x, n.y, n.z
         ));
     }
-    let pair = r
-        .margin_pair
-        .map_or("-".into(), |b| format!("{b:.6} {u}"));
+    let pair = r.margin_pair.map_or("-".into(), |b| format!("{b:.6} {u}"));
     let winding = r.winding.map_or("-".into(), |w| w.to_string());
     s.push_str(&format!(
         "\nmargin b   {:.6} {u} (certified: {} faces, winding {winding}; τ {:.6})\n",
@@ -398,7 +395,9 @@ fn result_table(r: &SpatialResult, u: &str) -> String {
         r.faces.len(),
         r.tau
     ));
-    s.push_str(&format!("b_pair     {pair} (the paper's pairwise margin)\n"));
+    s.push_str(&format!(
+        "b_pair     {pair} (the paper's pairwise margin)\n"
+    ));
     s.push_str(&format!("scatter    {:.6} {u}\n", r.scatter));
     s
 }

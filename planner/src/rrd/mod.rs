@@ -270,7 +270,11 @@ impl Recorder for RrdRecorder {
     fn replay_verdict(&mut self, verdict: &str) {
         self.logger.replay_verdict(verdict);
     }
-    fn spatial_plan(&mut self, solid: &crate::spatial::mesh::Solid, plan: &crate::spatial::etplanning::SpatialPlan) {
+    fn spatial_plan(
+        &mut self,
+        solid: &crate::spatial::mesh::Solid,
+        plan: &crate::spatial::etplanning::SpatialPlan,
+    ) {
         self.logger.spatial_plan(solid, plan);
     }
 }

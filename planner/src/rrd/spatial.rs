@@ -56,15 +56,10 @@ pub fn spatial_blueprint() -> Blueprint {
     let search = TimeSeriesView::new("search").with_origin("/search");
     let summary =
         TextDocumentView::new("plan summary").with_origin(format!("/{}", L::PLAN_SUMMARY));
-    let right = Vertical::new([
-        ContainerLike::from(cspace),
-        search.into(),
-        summary.into(),
-    ])
-    .with_row_shares([0.45, 0.3, 0.25]);
+    let right = Vertical::new([ContainerLike::from(cspace), search.into(), summary.into()])
+        .with_row_shares([0.45, 0.3, 0.25]);
     Blueprint::new(
-        Horizontal::new([ContainerLike::from(world), right.into()])
-            .with_column_shares([0.6, 0.4]),
+        Horizontal::new([ContainerLike::from(world), right.into()]).with_column_shares([0.6, 0.4]),
     )
     .with_time_panel(TimePanel::new().with_timeline(L::STAGE))
 }
@@ -142,8 +137,12 @@ impl Logger {
         self.emit(
             WORLD_FINGER_HULL,
             when,
-            &LineStrips3D::new(r.edges.iter().map(|e| vec![p(e.fingers[0]), p(e.fingers[1])]))
-                .with_colors([HULL_COLOR]),
+            &LineStrips3D::new(
+                r.edges
+                    .iter()
+                    .map(|e| vec![p(e.fingers[0]), p(e.fingers[1])]),
+            )
+            .with_colors([HULL_COLOR]),
         );
         let faces: Vec<[usize; 3]> = r.faces.iter().map(|f| f.fingers).collect();
         let points: Vec<Vec3> = r.faces.iter().map(|f| f.point).collect();
@@ -156,10 +155,7 @@ impl Logger {
         };
         let single = |l: usize| r.fingers[l].position - centre;
         let tris = surface(&faces, &points, &pair, &single);
-        let positions: Vec<[f32; 3]> = tris
-            .iter()
-            .flat_map(|t| t.corners.map(f32x3))
-            .collect();
+        let positions: Vec<[f32; 3]> = tris.iter().flat_map(|t| t.corners.map(f32x3)).collect();
         let vertex_colors: Vec<[u8; 4]> = tris
             .iter()
             .flat_map(|t| [finger_color(t.finger); 3])
