@@ -6,8 +6,8 @@ use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::input::Shape;
 use caging_planner::plan::plan_with_recorder;
 use caging_planner::replay::experiment::{
-    resolution, table2, ResolutionParams, ResolutionRow, Table2Params, Table2Row, Tally,
-    PAPER_TABLE2,
+    resolution, table2, ResolutionParams, ResolutionRow, Table2Params, Table2Row,
+    Tally, PAPER_TABLE2,
 };
 use caging_planner::replay::{
     default_threads, parallel_map, replay, replay_setup, trial_seed, PerceptionError, ProbeParams,
@@ -470,8 +470,7 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
     let Some(per_cm) = shape.units().per_cm() else {
         return Err(CliError::input(format!(
             "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            a.shape,
-            shape.units()
+            a.shape, shape.units()
         )));
     };
     if a.trials == 0 || a.px_per_cm.is_empty() {
