@@ -70,6 +70,19 @@ pub fn core(a: &Polytope, centres: &[Vec3]) -> (f64, Vec3) {
     (s.value, -s.point)
 }
 
+/// [`core`] of three centres from their facet heights `n_f · p_l` (`heights[l][f]`, computed
+/// as `facets[f].normal.dot(&p_l)`) and the facet offsets: the same LP offsets, bit for bit
+/// (the same maximum in the same order), without the dot products.
+pub fn core_from_heights(a: &Polytope, offsets: &[f64], heights: [&[f64]; 3]) -> (f64, Vec3) {
+    let m = offsets.len();
+    let [h0, h1, h2] = heights.map(|h| &h[..m]);
+    let beta: Vec<f64> = (0..m)
+        .map(|f| offsets[f] - f64::NEG_INFINITY.max(h0[f]).max(h1[f]).max(h2[f]))
+        .collect();
+    let s = a.lp().solve(&beta);
+    (s.value, -s.point)
+}
+
 /// An upper bound on `t` (exact when the core is non-empty).
 pub fn upper_bound(a: &Polytope, r: f64, centres: &[Vec3]) -> f64 {
     core(a, centres).0 + r

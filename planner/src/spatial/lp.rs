@@ -33,6 +33,10 @@ use nalgebra::{Matrix4, Vector4};
 #[derive(Clone, Debug, Default)]
 pub struct ChebyshevLp {
     columns: Vec<Vector4<f64>>,
+    /// The real columns' normals by coordinate (the pricing loop's data, contiguous).
+    nx: Vec<f64>,
+    ny: Vec<f64>,
+    nz: Vec<f64>,
     base: [usize; 4],
     scale: f64,
 }
@@ -82,6 +86,9 @@ impl ChebyshevLp {
         columns.extend((0..4).map(|i| Vector4::ith(i, 1.0)));
         let mut lp = Self {
             columns,
+            nx: normals.iter().map(|n| n.x).collect(),
+            ny: normals.iter().map(|n| n.y).collect(),
+            nz: normals.iter().map(|n| n.z).collect(),
             base: [m, m + 1, m + 2, m + 3],
             scale,
         };
@@ -105,11 +112,11 @@ impl ChebyshevLp {
             Err(_) => (self.microlp(beta).unwrap_or(Vector4::zeros()), 0, true),
         };
         let point = Vec3::new(pi[0], pi[1], pi[2]);
-        let value = self.columns[..m]
-            .iter()
-            .zip(beta)
-            .map(|(c, b)| b - (c[0] * point.x + c[1] * point.y + c[2] * point.z))
-            .fold(f64::INFINITY, f64::min);
+        let (nx, ny, nz, beta) = (&self.nx[..m], &self.ny[..m], &self.nz[..m], &beta[..m]);
+        let mut value = f64::INFINITY;
+        for f in 0..m {
+            value = value.min(beta[f] - (nx[f] * point.x + ny[f] * point.y + nz[f] * point.z));
+        }
         LpSolution {
             point,
             value,
@@ -165,9 +172,11 @@ impl ChebyshevLp {
         Err(LpError::Numerical("iteration cap"))
     }
 
-    /// Dantzig's rule (most negative reduced cost), or Bland's (the first negative one).
-    /// Basic columns are skipped (their reduced cost is zero up to rounding, which an
-    /// ill-conditioned basis can magnify past the tolerance).
+    /// Dantzig's rule (most negative reduced cost; the first of equals), or Bland's (the first
+    /// negative one). Basic columns are skipped (their reduced cost is zero up to rounding, which
+    /// an ill-conditioned basis can magnify past the tolerance). The real columns are priced from
+    /// the coordinate arrays (`col[3] = 1`, so `π₃ · col[3] = π₃` exactly: the same reduced
+    /// costs, bit for bit, as the generic loop the artificial columns take).
     fn entering(
         &self,
         basis: &[usize; 4],
@@ -176,16 +185,34 @@ impl ChebyshevLp {
         tol: f64,
         bland: bool,
     ) -> Option<(usize, f64)> {
+        let real = cost.len().min(self.nx.len());
+        let (nx, ny, nz, c) = (
+            &self.nx[..real],
+            &self.ny[..real],
+            &self.nz[..real],
+            &cost[..real],
+        );
+        let (p0, p1, p2, p3) = (pi[0], pi[1], pi[2], pi[3]);
         let mut best: Option<(usize, f64)> = None;
-        for (j, (c, col)) in cost.iter().zip(&self.columns).enumerate() {
-            let rc = c - (pi[0] * col[0] + pi[1] * col[1] + pi[2] * col[2] + pi[3] * col[3]);
-            if rc < -tol && !basis.contains(&j) {
+        let mut bound = -tol;
+        for j in 0..real {
+            let rc = c[j] - (p0 * nx[j] + p1 * ny[j] + p2 * nz[j] + p3);
+            if rc < bound && !basis.contains(&j) {
                 if bland {
                     return Some((j, rc));
                 }
-                if best.is_none_or(|(_, b)| rc < b) {
-                    best = Some((j, rc));
+                best = Some((j, rc));
+                bound = rc;
+            }
+        }
+        for (j, (c, col)) in cost.iter().zip(&self.columns).enumerate().skip(real) {
+            let rc = c - (pi[0] * col[0] + pi[1] * col[1] + pi[2] * col[2] + pi[3] * col[3]);
+            if rc < bound && !basis.contains(&j) {
+                if bland {
+                    return Some((j, rc));
                 }
+                best = Some((j, rc));
+                bound = rc;
             }
         }
         best

@@ -51,6 +51,11 @@ impl Hasher for KeyHasher {
 
 type Cache<V> = HashMap<u64, V, BuildHasherDefault<KeyHasher>>;
 
+/// Largest `pivots × facets` for which a problem keeps the facet heights of every pivot it
+/// meets (8 bytes each: 32 MB; N = 200 on a 1,543-facet sphere needs 2.5 MB). The triple LPs'
+/// offsets are then a maximum of three table entries instead of three dot products per facet.
+pub const HEIGHT_TABLE_ENTRIES: usize = 1 << 22;
+
 /// A triple's core LP bound, and its exact depth once needed.
 #[derive(Clone, Copy, Debug)]
 struct Triple {
@@ -66,6 +71,11 @@ pub struct SpatialProblem {
     radius: f64,
     pivots: Vec<Pivot3>,
     difference: std::cell::OnceCell<DifferenceBody>,
+    /// Per pivot, the facet heights `n_f · p` of its centre (filled on first use; empty when
+    /// `pivots × facets` exceeds [`HEIGHT_TABLE_ENTRIES`]).
+    heights: Vec<std::cell::OnceCell<Box<[f64]>>>,
+    /// The facet offsets `h_f`, contiguous.
+    offsets: Vec<f64>,
     pairs: RefCell<Cache<Deepest>>,
     triples: RefCell<Cache<Triple>>,
 }
@@ -73,11 +83,20 @@ pub struct SpatialProblem {
 impl SpatialProblem {
     /// A problem over `pivots` of `polytope` for fingers of radius `radius`.
     pub fn new(polytope: Polytope, radius: f64, pivots: Vec<Pivot3>) -> Self {
+        let table = pivots.len() * polytope.facets().len() <= HEIGHT_TABLE_ENTRIES;
+        let heights = if table {
+            (0..pivots.len()).map(|_| std::cell::OnceCell::new()).collect()
+        } else {
+            Vec::new()
+        };
+        let offsets = polytope.facets().iter().map(|f| f.offset).collect();
         Self {
             polytope,
             radius,
             pivots,
             difference: std::cell::OnceCell::new(),
+            heights,
+            offsets,
             pairs: RefCell::default(),
             triples: RefCell::default(),
         }
@@ -119,6 +138,29 @@ impl SpatialProblem {
         self.pivots.len() as u64
     }
 
+    /// Facet heights of pivot `i`'s centre, if the table is kept.
+    fn heights_of(&self, i: usize) -> Option<&[f64]> {
+        let cell = self.heights.get(i)?;
+        let p = self.pivots[i].position;
+        Some(cell.get_or_init(|| {
+            self.polytope
+                .facets()
+                .iter()
+                .map(|f| f.normal.dot(&p))
+                .collect()
+        }))
+    }
+
+    /// The core LP of the sorted triple `s`.
+    fn triple_core(&self, s: [usize; 3]) -> (f64, Vec3) {
+        match s.map(|i| self.heights_of(i)) {
+            [Some(a), Some(b), Some(c)] => {
+                super::depth::core_from_heights(&self.polytope, &self.offsets, [a, b, c])
+            }
+            _ => super::depth::core(&self.polytope, &s.map(|i| self.pivots[i].position)),
+        }
+    }
+
     /// Deepest point of the obstacles of pivots `i`, `j` (cached).
     pub fn pair(&self, i: usize, j: usize) -> Deepest {
         let (a, b) = (i.min(j), i.max(j));
@@ -142,7 +184,7 @@ impl SpatialProblem {
         }
         let c = s.map(|i| self.pivots[i].position);
         let mut entry = cached.unwrap_or_else(|| {
-            let (core, x) = super::depth::core(&self.polytope, &c);
+            let (core, x) = self.triple_core(s);
             Triple {
                 upper: core + self.radius,
                 exact: (core >= 0.0).then_some(Deepest {
