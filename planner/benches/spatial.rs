@@ -3,12 +3,13 @@
 //! - `spatial/certified_margin_6_box`, `…_cylinder`: the certified margin (hull, closure, 8 face
 //!   LPs, 12 edge LPs, winding number) of one 6-finger set at the face centres, cold caches
 //!   (budget ≤ 50 µs);
-//! - `spatial/plan_200_box`, `…_cylinder`: `plan_spatial` at N = 200 pivots, n = 4 … 6, the
-//!   GA (budget ≤ 1 s).
+//! - `spatial/plan_200_box`, `…_cylinder`, `…_duck`, `…_sphere_smooth`: `plan_spatial` at
+//!   N = 200 pivots, n = 4 … 6, the GA (budget ≤ 1 s); duck (1,071 hull facets) and sphere
+//!   (1,543) are the largest hulls of the assets.
 
 use caging_planner::spatial::etplanning::{plan_spatial, SpatialParams};
 use caging_planner::spatial::margin::SpatialProblem;
-use caging_planner::spatial::mesh::Solid;
+use caging_planner::spatial::mesh::{load_solid, Solid};
 use caging_planner::spatial::pivots::pivot_at;
 use caging_planner::spatial::polytope::Polytope;
 use caging_planner::spatial::Vec3;
@@ -78,8 +79,14 @@ fn plan_200(c: &mut Criterion) {
     let params = SpatialParams::default();
     let mut g = c.benchmark_group("spatial");
     g.sample_size(10);
-    for name in ["box", "cylinder"] {
-        let solid = Solid::builtin(name).unwrap();
+    let mesh = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../assets/meshes")
+            .join(format!("{name}.obj"));
+        load_solid(&path).unwrap()
+    };
+    for name in ["box", "cylinder", "duck", "sphere_smooth"] {
+        let solid = Solid::builtin(name).unwrap_or_else(|| mesh(name));
         let plan = plan_spatial(&solid, &params, &mut ()).unwrap();
         let r = plan.result.as_ref().expect("caged");
         assert!(r.margin > r.tau, "{name}: margin above τ");
