@@ -13,7 +13,8 @@
 //! - [`worker`]: long work (the GA at high resolution) off the UI thread, with progress;
 //! - [`inspector`]: the right-hand panel (stage numbers, teaching verdict, GA plot, candidates);
 //! - [`replay`]: the physics replay player ([`caging_planner::replay::replay`]);
-//! - [`stepper`], [`teaching`], [`export`], [`screenshot`], [`file_dialog`], [`palette`].
+//! - [`stepper`], [`teaching`], [`export`], [`screenshot`], [`file_dialog`], [`palette`];
+//! - [`view3d`]: the 3D view of a spatial plan (orbit camera, painter's algorithm).
 //!
 //! Keyboard: Left/Right arrows step the stage, Space plays/pauses (GA generations, or the
 //! replay on the replay stage), R re-plans, Esc cancels a background job. Canvas: drag empty
@@ -33,6 +34,7 @@ pub mod session;
 pub mod state;
 pub mod stepper;
 pub mod teaching;
+pub mod view3d;
 pub mod worker;
 
 pub use app::ViewerApp;
