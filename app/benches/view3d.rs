@@ -56,6 +56,8 @@ fn frame(c: &mut Criterion) {
                 let drawn = paint_scene(&painter, rect, &cam, &scene, selected);
                 assert!((900..=1100).contains(&drawn), "about half face the viewer: {drawn}");
             });
+            let mut textures = output.textures_delta;
+            textures.clear();
             ctx.tessellate(output.shapes, output.pixels_per_point)
         })
     });
