@@ -32,7 +32,8 @@ pub fn is_spatial(args: &PlanArgs) -> bool {
     }
 }
 
-fn is_mesh_arg(shape: &str) -> bool {
+/// Whether `shape` names a mesh file (`.obj`, `.stl`) or the built-in `box`.
+pub fn is_mesh_arg(shape: &str) -> bool {
     let path = Path::new(shape);
     let ext = path
         .extension()
@@ -178,8 +179,23 @@ pub fn run(argv: &[OsString], out: &mut dyn Write) -> CliResult {
     })
 }
 
-/// Runs `work` with a 3D recording when `save` is given (written atomically, with the 3D
-/// blueprint), otherwise with the no-op recorder.
+/// `caging view MESH`: plans with the 3D defaults and opens the 3D view (no `--screenshot`
+/// for 3D yet).
+pub fn view(shape: &str, screenshot: bool) -> CliResult {
+    if screenshot {
+        return Err(CliError::input(format!(
+            "{shape}: --screenshot is not available for 3D targets yet"
+        )));
+    }
+    let solid = load_solid_arg(shape)?;
+    let plan = plan_spatial(&solid, &SpatialParams::default(), &mut ())
+        .map_err(|e| plan3d_error(shape, &e))?;
+    crate::viewer::view3d::open(&solid, &plan).map_err(CliError::failure)?;
+    Ok(EXIT_OK)
+}
+
+/// Runs `work` with a recording when `save` is given (written atomically; a 3D plan gets the
+/// 3D blueprint), otherwise with the no-op recorder.
 fn with_spatial_recorder<T>(
     save: Option<&Path>,
     work: impl FnOnce(&mut dyn Recorder) -> Result<T, CliError>,
@@ -188,7 +204,7 @@ fn with_spatial_recorder<T>(
         None => work(&mut ()),
         Some(path) => {
             let mut rec =
-                RrdRecorder::create_spatial(path, "caging_plan3d").map_err(CliError::failure)?;
+                RrdRecorder::create(path, "caging_plan3d").map_err(CliError::failure)?;
             let value = work(&mut rec)?;
             rec.finish().map_err(CliError::failure)?;
             Ok(value)

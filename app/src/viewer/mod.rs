@@ -7,7 +7,8 @@
 //!
 //! Layout (after the app habits of the project's STYLE page):
 //! - [`state`]: the persisted [`state::Settings`] (parameters, layers, stage), apart from
-//! - [`session`]: runtime data (the loaded shape, the plan, the teaching fingers, jobs);
+//! - [`session`]: runtime data (the loaded shape, the plan, the teaching fingers, jobs), over
+//!   [`analysis`] (a plan and what is shown around it, shared with [`teaching`]);
 //! - [`panels`] draw widgets and return [`panels::Command`]s, applied after the frame by [`app`];
 //! - [`canvas`]: the model in world coordinates with one `to_screen` transform;
 //! - [`worker`]: long work (the GA at high resolution) off the UI thread, with progress;
@@ -21,6 +22,7 @@
 //! space to pan, scroll to zoom, double-click to fit, drag a finger to move it (Shift: off the
 //! boundary), click a finger or pivot to select it.
 
+pub mod analysis;
 pub mod app;
 pub mod canvas;
 pub mod export;
@@ -42,6 +44,7 @@ pub use screenshot::{screenshot, ScreenshotRequest};
 pub use session::ShapeSource;
 pub use stepper::ViewStage;
 
+use caging_planner::plan::PlanParams;
 use std::path::PathBuf;
 
 /// Key of the persisted settings in eframe's storage.
@@ -49,11 +52,16 @@ pub const STORAGE_KEY: &str = "caging.viewer/1";
 
 /// Opens the viewer on `shape` (a file or a built-in name; the built-in default when `None`).
 pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
-    open_at(shape, None)
+    open_at(shape, None, None)
 }
 
-/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`).
-pub fn open_at(shape: Option<PathBuf>, stage: Option<ViewStage>) -> anyhow::Result<()> {
+/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`) with `params` (the
+/// persisted parameters when `None`).
+pub fn open_at(
+    shape: Option<PathBuf>,
+    stage: Option<ViewStage>,
+    params: Option<PlanParams>,
+) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("caging — visual debugger")
@@ -65,7 +73,7 @@ pub fn open_at(shape: Option<PathBuf>, stage: Option<ViewStage>) -> anyhow::Resu
         "caging",
         options,
         Box::new(move |cc| {
-            let mut app = ViewerApp::from_creation_context(cc, shape);
+            let mut app = ViewerApp::from_creation_context(cc, shape, params);
             if let Some(stage) = stage {
                 app.settings.stage = stage;
             }

@@ -348,3 +348,46 @@ impl View3d {
             .map(|(i, _)| i)
     }
 }
+
+/// A window with the 3D view of one plan and its summary (`caging view MESH`).
+pub struct View3dApp {
+    scene: Scene3d,
+    view: View3d,
+    summary: String,
+}
+
+impl View3dApp {
+    /// The app for `plan` of `solid`.
+    pub fn new(solid: &Solid, plan: &SpatialPlan) -> Self {
+        Self {
+            scene: Scene3d::from_plan(solid, plan),
+            view: View3d::default(),
+            summary: caging_planner::report::plan3d_table(plan),
+        }
+    }
+}
+
+impl eframe::App for View3dApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        egui::Panel::right("summary").default_size(420.0).show(ui, |ui| {
+            ui.label("drag: orbit · scroll: zoom · click a face's fingers: its deepest point");
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.monospace(&self.summary);
+            });
+        });
+        egui::CentralPanel::default().show(ui, |ui| {
+            self.view.ui(ui, &self.scene);
+        });
+    }
+}
+
+/// Opens a window on the 3D view of `plan`.
+pub fn open(solid: &Solid, plan: &SpatialPlan) -> anyhow::Result<()> {
+    let app = View3dApp::new(solid, plan);
+    eframe::run_native(
+        "caging 3D",
+        eframe::NativeOptions::default(),
+        Box::new(move |_cc| Ok(Box::new(app))),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
+}

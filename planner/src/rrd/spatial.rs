@@ -18,9 +18,11 @@ use crate::spatial::certificate::surface;
 use crate::spatial::etplanning::{SpatialPlan, SpatialResult};
 use crate::spatial::mesh::Solid;
 use crate::spatial::Vec3;
+use super::blueprint::Contents;
+use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
-    TimeSeriesView, Vertical,
+    BarChartView, Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
+    Spatial3DView, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::components::Radius;
 use rerun::{LineStrips3D, Mesh3D, Points3D, TextDocument};
@@ -48,24 +50,48 @@ fn f32x3(v: Vec3) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-/// The default blueprint of a 3D recording: the world on the left; translation space, the
-/// search's time series and the summary on the right.
-pub fn spatial_blueprint() -> Blueprint {
+/// The default blueprint of a 3D recording: the world on the left; translation space and the
+/// summary on the right, with the search's best margin per generation when a GA ran (as in 2D:
+/// a bar chart on the `stage` timeline and a hidden time series on `generation`). The blueprint
+/// and selection panels start collapsed.
+pub fn spatial_blueprint(contents: Contents) -> Blueprint {
     let world = Spatial3DView::new("world").with_origin("/world");
     let cspace = Spatial3DView::new("translations (certificate)").with_origin("/cspace");
-    let search = TimeSeriesView::new("search").with_origin("/search");
     let summary =
         TextDocumentView::new("plan summary").with_origin(format!("/{}", L::PLAN_SUMMARY));
-    let right = Vertical::new([ContainerLike::from(cspace), search.into(), summary.into()])
-        .with_row_shares([0.45, 0.3, 0.25]);
+    let right = if contents.generations {
+        let history = BarChartView::new("search: best margin per generation")
+            .with_origin(format!("/{}", L::SEARCH_HISTORY));
+        let series = TimeSeriesView::new("search (generation timeline)")
+            .with_origin("/search")
+            .with_contents([
+                format!("+ /{}", L::SEARCH_BEST_MARGIN),
+                format!("+ /{}", L::SEARCH_MEAN_MARGIN),
+                format!("+ /{}", L::SEARCH_BEST_SCATTER),
+            ])
+            .with_visible(false);
+        Vertical::new([
+            ContainerLike::from(cspace),
+            history.into(),
+            series.into(),
+            summary.into(),
+        ])
+        .with_row_shares([0.45, 0.25, 0.0, 0.3])
+    } else {
+        Vertical::new([ContainerLike::from(cspace), summary.into()]).with_row_shares([0.6, 0.4])
+    };
     Blueprint::new(
-        Horizontal::new([ContainerLike::from(world), right.into()]).with_column_shares([0.6, 0.4]),
+        Horizontal::new([ContainerLike::from(world), right.into()])
+            .with_column_shares([0.6, 0.4]),
     )
     .with_time_panel(TimePanel::new().with_timeline(L::STAGE))
+    .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 impl Logger {
     pub(crate) fn spatial_plan(&mut self, solid: &Solid, plan: &SpatialPlan) {
+        self.spatial = true;
         let mesh: Vec<[f32; 3]> = solid.points().iter().copied().map(f32x3).collect();
         let tris: Vec<[u32; 3]> = solid
             .triangles()

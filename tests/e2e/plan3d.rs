@@ -1,9 +1,9 @@
 //! `caging plan … --dim 3` (issue 12, DESIGN §11): the dimension detected from the argument,
 //! the table, the `caging.plan3d/1` contract — b and b_pair recomputed from the JSON alone —
-//! non-convex meshes planned on their hull, determinism, and bad meshes (exit 2, one line
-//! naming the file, no recording left behind), in-process and as a process.
+//! non-convex meshes planned on their hull, determinism, bad meshes (exit 2, one line naming
+//! the file, no recording left behind; as a process in `app/tests/app/plan3d.rs`) and the 3D
+//! recording read back.
 
-use super::run_process;
 use caging_e2e::{caging, workspace_root, Output, TempDir};
 use serde_json::Value;
 use std::path::PathBuf;
@@ -384,7 +384,7 @@ fn bad_meshes_exit_2_with_one_line_and_no_file() {
         let f = file.to_str().unwrap();
         let out = caging(&["plan", f, "--save", save.to_str().unwrap()]);
         assert_bad(&out, f, problem);
-        let out = run_process(&["plan", f, "--dim", "3", "--json"], &[]);
+        let out = caging(&["plan", f, "--dim", "3", "--json"]);
         assert_bad(&out, f, problem);
         std::fs::remove_file(&file).unwrap();
         assert!(
@@ -395,7 +395,7 @@ fn bad_meshes_exit_2_with_one_line_and_no_file() {
     }
     let good = dir.join("tetra.stl");
     std::fs::write(&good, &stl).unwrap();
-    let out = run_process(&["plan", good.to_str().unwrap(), "--pivots", "20"], &[]);
+    let out = caging(&["plan", good.to_str().unwrap(), "--pivots", "20"]);
     assert!(out.code == 0 || out.code == 3, "{}", out.stderr);
     // Parameters out of range are bad input too.
     let out = caging(&["plan", "box", "--min-fingers", "3"]);
