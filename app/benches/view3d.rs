@@ -54,7 +54,10 @@ fn frame(c: &mut Criterion) {
             let output = ctx.run_ui(egui::RawInput::default(), |ui| {
                 let painter = ui.painter_at(rect);
                 let drawn = paint_scene(&painter, rect, &cam, &scene, selected);
-                assert!((900..=1100).contains(&drawn), "about half face the viewer: {drawn}");
+                assert!(
+                    (900..=1100).contains(&drawn),
+                    "about half face the viewer: {drawn}"
+                );
             });
             let mut textures = output.textures_delta;
             textures.clear();

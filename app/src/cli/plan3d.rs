@@ -203,8 +203,7 @@ fn with_spatial_recorder<T>(
     match save {
         None => work(&mut ()),
         Some(path) => {
-            let mut rec =
-                RrdRecorder::create(path, "caging_plan3d").map_err(CliError::failure)?;
+            let mut rec = RrdRecorder::create(path, "caging_plan3d").map_err(CliError::failure)?;
             let value = work(&mut rec)?;
             rec.finish().map_err(CliError::failure)?;
             Ok(value)

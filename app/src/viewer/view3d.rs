@@ -67,11 +67,8 @@ impl Scene3d {
     /// The scene of a plan of `solid`.
     pub fn from_plan(solid: &Solid, plan: &SpatialPlan) -> Self {
         let p = solid.points();
-        let mut triangles: Vec<[Vec3; 3]> = solid
-            .triangles()
-            .iter()
-            .map(|t| t.map(|i| p[i]))
-            .collect();
+        let mut triangles: Vec<[Vec3; 3]> =
+            solid.triangles().iter().map(|t| t.map(|i| p[i])).collect();
         // Outward orientation (positive signed volume), so that back faces can be culled.
         let volume: f64 = triangles.iter().map(|t| t[0].dot(&t[1].cross(&t[2]))).sum();
         if volume < 0.0 {
@@ -210,7 +207,9 @@ fn shade(v: &[[f32; 3]; 3]) -> Color32 {
         e1[2] * e2[0] - e1[0] * e2[2],
         e1[0] * e2[1] - e1[1] * e2[0],
     ];
-    let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(f32::MIN_POSITIVE);
+    let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+        .sqrt()
+        .max(f32::MIN_POSITIVE);
     let light = [-0.3f32, 0.5, -0.81];
     let cos = ((n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / len).abs();
     let k = AMBIENT + (1.0 - AMBIENT) * cos;
@@ -263,7 +262,13 @@ pub fn paint_scene(
     tris.len()
 }
 
-fn paint_fingers(painter: &Painter, rect: Rect, cam: &Camera, scene: &Scene3d, selected: Option<usize>) {
+fn paint_fingers(
+    painter: &Painter,
+    rect: Rect,
+    cam: &Camera,
+    scene: &Scene3d,
+    selected: Option<usize>,
+) {
     let p = |q: Vec3| cam.project(rect, scene, q).pos;
     let edge = Stroke::new(1.5, Color32::from_rgb(255, 215, 0));
     for e in &scene.finger_edges {
@@ -369,12 +374,14 @@ impl View3dApp {
 
 impl eframe::App for View3dApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::right("summary").default_size(420.0).show(ui, |ui| {
-            ui.label("drag: orbit · scroll: zoom · click a face's fingers: its deepest point");
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.monospace(&self.summary);
+        egui::Panel::right("summary")
+            .default_size(420.0)
+            .show(ui, |ui| {
+                ui.label("drag: orbit · scroll: zoom · click a face's fingers: its deepest point");
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.monospace(&self.summary);
+                });
             });
-        });
         egui::CentralPanel::default().show(ui, |ui| {
             self.view.ui(ui, &self.scene);
         });

@@ -20,14 +20,26 @@ fn run(args: &[&str]) -> (i32, String, String) {
 fn bad_meshes_exit_2_as_a_process() {
     let dir = TempDir::new("plan3d-process");
     let cases: [(&str, &[u8], &str); 4] = [
-        ("flat.obj", b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "no volume"),
-        ("three.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "fewer than 4"),
+        (
+            "flat.obj",
+            b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+            "no volume",
+        ),
+        (
+            "three.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "fewer than 4",
+        ),
         (
             "nan.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv nan 0 0\nf 1 2 3\nf 1 4 5\n",
             "NaN",
         ),
-        ("cut.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2", "truncated"),
+        (
+            "cut.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2",
+            "truncated",
+        ),
     ];
     let save = dir.join("out.rrd");
     for (name, bytes, problem) in cases {
@@ -39,9 +51,16 @@ fn bad_meshes_exit_2_as_a_process() {
         assert!(out.is_empty(), "{name}: no output: {out}");
         let lines: Vec<&str> = err.lines().collect();
         assert_eq!(lines.len(), 1, "{name}: one line: {err}");
-        assert!(lines[0].contains(f) && lines[0].contains(problem), "{name}: {err}");
+        assert!(
+            lines[0].contains(f) && lines[0].contains(problem),
+            "{name}: {err}"
+        );
         std::fs::remove_file(&file).unwrap();
-        assert!(dir.files().is_empty(), "{name}: nothing left: {:?}", dir.files());
+        assert!(
+            dir.files().is_empty(),
+            "{name}: nothing left: {:?}",
+            dir.files()
+        );
     }
     let (code, out, err) = run(&["plan", "box", "--pivots", "100"]);
     assert_eq!(code, 0, "{err}");

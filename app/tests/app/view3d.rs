@@ -29,7 +29,11 @@ fn box_scene() -> Scene3d {
 fn the_scene_holds_the_plan() {
     let s = box_scene();
     assert_eq!(s.triangles.len(), 12);
-    assert_eq!(s.hull_edges.len(), 18, "twelve box edges and six face diagonals");
+    assert_eq!(
+        s.hull_edges.len(),
+        18,
+        "twelve box edges and six face diagonals"
+    );
     assert_eq!(s.pivots.len(), 100);
     assert_eq!(s.fingers.len(), 6);
     assert_eq!(s.faces.len(), 8);
@@ -91,9 +95,12 @@ fn snapshot_of_the_box_plan() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(640.0, 480.0))
         .wgpu()
-        .build_ui_state(move |ui, v: &mut View3d| {
-            v.ui(ui, &scene);
-        }, view);
+        .build_ui_state(
+            move |ui, v: &mut View3d| {
+                v.ui(ui, &scene);
+            },
+            view,
+        );
     h.run_steps(2);
     assert_eq!(h.state().selected, Some(0));
     h.snapshot("view3d_box");

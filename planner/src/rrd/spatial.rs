@@ -10,6 +10,7 @@
 //!   (Points3D: each face's deepest common point `c_ijk`, labelled with its depth);
 //! - `plan/summary` (TextDocument) and the GA's scalars on `generation`, as in 2D.
 
+use super::blueprint::Contents;
 use super::layout as L;
 use super::log::{Logger, When};
 use super::palette::{finger_color, HULL_COLOR, OUTLINE_COLOR, PIVOT_COLOR};
@@ -18,7 +19,6 @@ use crate::spatial::certificate::surface;
 use crate::spatial::etplanning::{SpatialPlan, SpatialResult};
 use crate::spatial::mesh::Solid;
 use crate::spatial::Vec3;
-use super::blueprint::Contents;
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
@@ -81,8 +81,7 @@ pub fn spatial_blueprint(contents: Contents) -> Blueprint {
         Vertical::new([ContainerLike::from(cspace), summary.into()]).with_row_shares([0.6, 0.4])
     };
     Blueprint::new(
-        Horizontal::new([ContainerLike::from(world), right.into()])
-            .with_column_shares([0.6, 0.4]),
+        Horizontal::new([ContainerLike::from(world), right.into()]).with_column_shares([0.6, 0.4]),
     )
     .with_time_panel(TimePanel::new().with_timeline(L::STAGE))
     .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))

@@ -85,7 +85,9 @@ impl SpatialProblem {
     pub fn new(polytope: Polytope, radius: f64, pivots: Vec<Pivot3>) -> Self {
         let table = pivots.len() * polytope.facets().len() <= HEIGHT_TABLE_ENTRIES;
         let heights = if table {
-            (0..pivots.len()).map(|_| std::cell::OnceCell::new()).collect()
+            (0..pivots.len())
+                .map(|_| std::cell::OnceCell::new())
+                .collect()
         } else {
             Vec::new()
         };
