@@ -18,6 +18,8 @@ use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
+use crate::spatial::etplanning::SpatialPlan;
+use crate::spatial::mesh::Solid;
 
 /// Pipeline stages, in the order the pipeline runs them; the `stage` timeline of the
 /// recordings counts them, and the viewer steps through the same names.
@@ -111,6 +113,8 @@ pub trait Recorder: AttemptObserver {
     fn replay_frame(&mut self, _frame: &ReplayFrame) {}
     /// The replay's verdict.
     fn replay_verdict(&mut self, _verdict: &str) {}
+    /// A finished 3D plan ([`crate::spatial::etplanning::plan_spatial`]) of `solid`.
+    fn spatial_plan(&mut self, _solid: &Solid, _plan: &SpatialPlan) {}
 }
 
 impl Recorder for () {}
@@ -164,5 +168,9 @@ impl Recorder for Tee<'_> {
     fn replay_verdict(&mut self, v: &str) {
         self.0.replay_verdict(v);
         self.1.replay_verdict(v);
+    }
+    fn spatial_plan(&mut self, s: &Solid, p: &SpatialPlan) {
+        self.0.spatial_plan(s, p);
+        self.1.spatial_plan(s, p);
     }
 }

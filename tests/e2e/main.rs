@@ -18,6 +18,8 @@ mod determinism;
 mod ga;
 /// Plan recordings: layout and agreement with the JSON.
 mod layout;
+/// `caging plan … --dim 3` (issue 12): the plan3d JSON, the table, bad meshes, 3D recordings.
+mod plan3d;
 /// Replay recordings.
 mod replay;
 /// The sample recordings.

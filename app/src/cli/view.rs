@@ -38,6 +38,9 @@ pub struct ViewArgs {
 
 /// Runs `caging view`.
 pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
+    if super::plan3d::is_mesh_arg(&args.shape) {
+        return super::plan3d::view(&args.shape, args.screenshot.is_some());
+    }
     let stage = match &args.stage {
         None => None,
         Some(s) => Some(ViewStage::parse(s).ok_or_else(|| {
@@ -99,6 +102,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
         writeln!(err, "caging: no display (DISPLAY/WAYLAND_DISPLAY unset): planning the default shape headless; `caging view --screenshot F.png` renders the viewer")?;
         let args = super::plan::PlanArgs {
             shape: "polygon".into(),
+            dim: None,
             flags: super::common::PlanFlags::default(),
             json: false,
             save: None,

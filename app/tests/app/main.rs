@@ -1,8 +1,10 @@
 //! The app's test binary: the viewer under egui_kittest ([`ui`]) and the `caging` binary as a
-//! process ([`process`]).
+//! process ([`process`], [`plan3d`]).
 
+mod plan3d;
 mod process;
 mod ui;
+mod view3d;
 
 /// Rerun's reader of `.rrd` files, shared with the end-to-end suite (`tests/rrd.rs`).
 #[path = "../../../tests/rrd.rs"]

@@ -26,12 +26,18 @@ pub struct Contents {
     pub generations: bool,
     /// A physics replay was logged (`sim/*` on `sim_time`).
     pub replay: bool,
+    /// A 3D plan was logged (`world/*`, `cspace/certificate`): the 3D layout of
+    /// [`super::spatial::spatial_blueprint`].
+    pub spatial: bool,
 }
 
 /// The layout a recording with `contents` opens in (sent when the recording is finished, as the
 /// active and default blueprint: by then the viewer has made a heuristic layout, which a default
 /// alone would not replace).
 pub fn default_blueprint(contents: Contents) -> Blueprint {
+    if contents.spatial {
+        return super::spatial::spatial_blueprint(contents);
+    }
     let scene = Spatial2DView::new("scene").with_origin("/").with_contents([
         "+ /shape/**",
         "+ /pivots",

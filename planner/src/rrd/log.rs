@@ -33,7 +33,7 @@ const BOUNDARY_UI_RADIUS: f32 = 1.5;
 
 /// Where on the timelines a row goes.
 #[derive(Clone, Copy)]
-enum When {
+pub(super) enum When {
     Static,
     Stage(Stage),
     Sim(f64),
@@ -64,6 +64,8 @@ pub(crate) struct Logger {
     pending: Generations,
     /// Best margin of every generation logged so far (for `search/history`).
     history: Vec<f64>,
+    /// A 3D plan was logged (`world/*`).
+    pub(super) spatial: bool,
     /// The plan summary, logged again on `sim_time` when a replay follows.
     summary: Option<String>,
 }
@@ -116,6 +118,7 @@ impl Logger {
             last_sim_time: None,
             pending: Generations::default(),
             history: Vec::new(),
+            spatial: false,
             summary: None,
         }
     }
@@ -148,7 +151,7 @@ impl Logger {
         self.stream.take();
     }
 
-    fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
+    pub(super) fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
         self.send_generations();
         let Some(s) = &self.stream else { return };
         let result = match when {
@@ -480,6 +483,7 @@ impl Logger {
         Contents {
             generations: !history.is_empty(),
             replay,
+            spatial: self.spatial,
         }
     }
 

@@ -20,6 +20,7 @@ pub mod layout;
 mod log;
 pub mod palette;
 mod sink;
+pub mod spatial;
 
 pub use palette::finger_color;
 
@@ -264,5 +265,12 @@ impl Recorder for RrdRecorder {
     }
     fn replay_verdict(&mut self, verdict: &str) {
         self.logger.replay_verdict(verdict);
+    }
+    fn spatial_plan(
+        &mut self,
+        solid: &crate::spatial::mesh::Solid,
+        plan: &crate::spatial::etplanning::SpatialPlan,
+    ) {
+        self.logger.spatial_plan(solid, plan);
     }
 }
