@@ -1,6 +1,6 @@
 //! Command-line interface (DESIGN §9). One binary, `caging`:
 //! - no arguments: the viewer on the built-in default shape;
-//! - `plan`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`: headless.
+//! - `plan`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`, `table1`: headless.
 //!
 //! Exit codes: 0 success (a plan), 3 no cage, 2 bad input or parameters, 1 anything else.
 //! Errors go to stderr as one line naming the file and the problem; no partial output file is
@@ -8,6 +8,7 @@
 
 mod bench;
 mod common;
+mod depth;
 mod export;
 mod plan;
 mod replay;
@@ -85,6 +86,8 @@ enum Command {
     Resolution(replay::ResolutionArgs),
     /// Regenerate the sample recordings of `recordings/` from `assets/`.
     ExportSamples(export::ExportArgs),
+    /// The paper's Table 1 on every depth frame of a folder.
+    Table1(depth::Table1Args),
     /// Open the viewer, or render one frame to a PNG with `--screenshot`.
     View(view::ViewArgs),
 }
@@ -119,6 +122,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         Some(Command::Resolution(a)) => replay::run_resolution(a, out, err),
         Some(Command::ExportSamples(a)) => export::run(a, out, err),
         Some(Command::View(a)) => view::run(a, out),
+        Some(Command::Table1(a)) => depth::run_table1(a, out),
     };
     match result {
         Ok(code) => code,

@@ -22,10 +22,17 @@ pub struct PlanArgs {
     /// Write a Rerun recording of every stage.
     #[arg(long, value_name = "FILE.rrd")]
     pub save: Option<PathBuf>,
+    #[command(flatten)]
+    pub depth: super::depth::DepthFlags,
 }
 
 /// Runs `caging plan`.
 pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
+    if args.depth.is_depth(&args.shape) {
+        let (f, d) = (&args.flags, &args.depth);
+        return super::depth::run_plan(&args.shape, f, d, args.json, args.save.as_ref(), out);
+    }
+    args.depth.check_unused(&args.shape)?;
     let shape = load_shape_arg(&args.shape)?;
     let params = args.flags.to_params()?;
     let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {

@@ -1,9 +1,11 @@
 //! What a plan reports to people and programs: the `caging.plan/1` JSON (DESIGN §9), written
-//! and read through one set of serde types ([`json`]), and the markdown summary and text table
-//! ([`text`]).
+//! and read through one set of serde types ([`json`]), its `depth` object for depth frames
+//! ([`depth`]), and the markdown summary and text table ([`text`]).
 
+pub mod depth;
 pub mod json;
 mod text;
 
+pub use depth::{depth_plan_json, DepthJson, DepthPlanJson};
 pub use json::{plan_json, PlanJson, PLAN_SCHEMA};
 pub use text::{plan_table, summary_markdown};

@@ -165,6 +165,16 @@ impl Logger {
         }
     }
 
+    /// Logs `arch` at `entity` as static data (for the sibling `depth` module).
+    pub(crate) fn emit_static(&mut self, entity: &str, arch: &dyn AsComponents) {
+        self.emit(entity, When::Static, arch);
+    }
+
+    /// Logs `arch` at `entity` on the `stage` timeline.
+    pub(crate) fn emit_stage(&mut self, entity: &str, stage: Stage, arch: &dyn AsComponents) {
+        self.emit(entity, When::Stage(stage), arch);
+    }
+
     fn text(&mut self, stage: Stage, level: &str, text: String) {
         self.emit(
             L::PIPELINE_LOG,

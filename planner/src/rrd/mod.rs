@@ -15,6 +15,7 @@
 //! default blueprint is left out under `RERUN=off` (Rerun 0.36.3 cannot build one then).
 
 pub mod blueprint;
+pub mod depth;
 pub mod layout;
 mod log;
 pub mod palette;
