@@ -5,6 +5,9 @@
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
 
+/// Depth frames through the CLI (issue 11).
+mod depth;
+
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, Output, TempDir};
 use caging_planner::plan::{plan_with_recorder, PlanParams};
