@@ -277,7 +277,11 @@ fn bad_depth_input_exits_2_without_output() {
     let full = std::fs::read(pcd(FRAMES[0])).unwrap();
     let cut = dir.join("cut.pcd");
     std::fs::write(&cut, &full[..120]).unwrap();
-    assert_bad(&["plan", cut.to_str().unwrap()], "cut.pcd", "");
+    assert_bad(&["plan", cut.to_str().unwrap()], "cut.pcd", "bad PCD header");
+    // Compressed data cut in half.
+    let half = dir.join("half.pcd");
+    std::fs::write(&half, &full[..full.len() / 2]).unwrap();
+    assert_bad(&["plan", half.to_str().unwrap()], "half.pcd", "truncated");
     // A header whose POINTS disagree with WIDTH × HEIGHT.
     let text = String::from_utf8_lossy(&full[..400]).into_owned();
     let at = text.find("POINTS 307200").unwrap();
@@ -285,7 +289,7 @@ fn bad_depth_input_exits_2_without_output() {
     bad[at..at + 13].copy_from_slice(b"POINTS 307201");
     let inc = dir.join("inconsistent.pcd");
     std::fs::write(&inc, &bad).unwrap();
-    assert_bad(&["plan", inc.to_str().unwrap()], "inconsistent.pcd", "");
+    assert_bad(&["plan", inc.to_str().unwrap()], "inconsistent.pcd", "WIDTH × HEIGHT");
     // An 8-bit PNG read as depth.
     let eight = dir.join("eight.png");
     image::GrayImage::from_pixel(64, 48, image::Luma([100])).save(&eight).unwrap();
