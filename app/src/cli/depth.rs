@@ -12,6 +12,7 @@ use super::common::{plan_error, PlanFlags};
 use super::{CliError, CliResult, EXIT_NO_CAGE, EXIT_OK};
 use caging_planner::depth::{encode_mask_png, target_shape, DepthParams, DepthTarget};
 use caging_planner::input::{read_depth_frame, DepthFrame, Intrinsics};
+use caging_planner::kernel::Vec2;
 use caging_planner::plan::{plan_with_recorder, PlanParams, PlanReport};
 use caging_planner::recorder::Recorder;
 use caging_planner::report::depth::map_back;
@@ -250,15 +251,30 @@ pub fn overlay_png(
     t: &DepthTarget,
     report: &PlanReport,
 ) -> Result<Vec<u8>, image::ImageError> {
+    let fingers: Vec<Vec2> = report
+        .plan()
+        .map(|p| p.fingers.iter().map(|f| f.position).collect())
+        .unwrap_or_default();
+    let img = overlay_image(frame, t, &fingers);
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)?;
+    Ok(out.into_inner())
+}
+
+/// The overlay picture at the frame's size: RGB (or depth as grey) with every object tinted
+/// (the target red, border-cut ones grey), the planned outline in white and `fingers` (in the
+/// planned shape's units) as discs in their plan colours.
+pub fn overlay_image(frame: &DepthFrame, t: &DepthTarget, fingers: &[Vec2]) -> image::RgbImage {
     let (w, h) = (frame.width(), frame.height());
     let mut img = image::RgbImage::new(w as u32, h as u32);
     let base: Vec<[u8; 3]> = match frame.rgb() {
         Some(rgb) => rgb.to_vec(),
         None => {
-            let zs: Vec<f64> = frame.points().iter().flatten().map(|p| p.z).collect();
-            let (lo, hi) = zs
+            let (lo, hi) = frame
+                .points()
                 .iter()
-                .fold((f64::INFINITY, 0.0f64), |(a, b), &z| (a.min(z), b.max(z)));
+                .flatten()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.z), b.max(p.z)));
             frame
                 .points()
                 .iter()
@@ -275,22 +291,23 @@ pub fn overlay_png(
     let seg = &t.scene.segmentation;
     for (i, px) in img.pixels_mut().enumerate() {
         let b = base[i];
-        let tint = match seg.labels[i] {
-            l if l as usize == t.target => Some(([255, 40, 40], 0.55)),
-            l if (l as usize) < seg.objects.len() => {
-                let o = &seg.objects[l as usize];
-                Some(if o.border {
-                    ([128, 128, 128], 0.45)
-                } else {
-                    (object_color(o.id), 0.45)
-                })
-            }
-            _ => None,
+        let l = seg.labels[i] as usize;
+        let tint = if l == t.target {
+            Some(([255, 40, 40], 0.55))
+        } else if l < seg.objects.len() {
+            let o = &seg.objects[l];
+            Some(if o.border {
+                ([128, 128, 128], 0.45)
+            } else {
+                (object_color(o.id), 0.45)
+            })
+        } else {
+            None
         };
         px.0 = match tint {
-            Some((c, a)) => std::array::from_fn(|k| {
-                (b[k] as f64 * (1.0 - a) + c[k] as f64 * a).round() as u8
-            }),
+            Some((c, a)) => {
+                std::array::from_fn(|k| (b[k] as f64 * (1.0 - a) + c[k] as f64 * a).round() as u8)
+            }
             None => b,
         };
     }
@@ -305,18 +322,14 @@ pub fn overlay_png(
         let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
         draw_line(&mut img, a, b, [255, 255, 255]);
     }
-    if let Some(p) = report.plan() {
-        for (k, f) in p.fingers.iter().enumerate() {
-            if let Some(px) = map_back(t, f.position).and_then(|m| m.pixel) {
-                let c = finger_color(k);
-                draw_disc(&mut img, px, 6.0, [0, 0, 0]);
-                draw_disc(&mut img, px, 4.5, [c[0], c[1], c[2]]);
-            }
+    for (k, f) in fingers.iter().enumerate() {
+        if let Some(px) = map_back(t, *f).and_then(|m| m.pixel) {
+            let c = finger_color(k);
+            draw_disc(&mut img, px, 6.0, [0, 0, 0]);
+            draw_disc(&mut img, px, 4.5, [c[0], c[1], c[2]]);
         }
     }
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png)?;
-    Ok(out.into_inner())
+    img
 }
 
 fn put(img: &mut image::RgbImage, x: i64, y: i64, c: [u8; 3]) {

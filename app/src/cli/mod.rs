@@ -8,7 +8,7 @@
 
 mod bench;
 mod common;
-mod depth;
+pub mod depth;
 mod export;
 mod plan;
 mod replay;

@@ -52,6 +52,7 @@ pub struct ViewerApp {
     pending: Vec<Command>,
     screenshots: (mpsc::Sender<ExportResult>, mpsc::Receiver<ExportResult>),
     rerun: Option<PathBuf>,
+    depth: Option<super::depth::DepthView>,
 }
 
 impl ViewerApp {
@@ -92,7 +93,9 @@ impl ViewerApp {
             pending: Vec::new(),
             screenshots: mpsc::channel(),
             rerun: export::rerun_on_path(),
+            depth: None,
         };
+        app.depth = app.open_depth(&app.session.source.clone());
         app.settings.shape = app.session.source.clone();
         app.replan(ctx);
         app
@@ -204,9 +207,48 @@ impl ViewerApp {
         ctx.request_repaint();
     }
 
+    /// The depth view of `source` when it is a depth frame.
+    fn open_depth(&self, source: &ShapeSource) -> Option<super::depth::DepthView> {
+        match source {
+            ShapeSource::File(p) if super::depth::is_depth_file(p) => {
+                super::depth::DepthView::open(p, None).ok()
+            }
+            _ => None,
+        }
+    }
+
+    /// Makes object `id` of the open depth frame the target and plans its footprint.
+    fn pick_depth_object(&mut self, id: usize, ctx: Option<&egui::Context>) {
+        let Some(view) = self.depth.as_mut() else { return };
+        match view.retarget(id) {
+            Ok(()) => {
+                let shape = view.shape();
+                self.set_shape(self.session.source.clone(), shape, ctx);
+                self.info(format!("target: object {id}"));
+            }
+            Err(e) => self.error(e),
+        }
+    }
+
     fn open(&mut self, source: ShapeSource, ctx: Option<&egui::Context>) {
+        if let ShapeSource::File(p) = &source {
+            if super::depth::is_depth_file(p) {
+                match super::depth::DepthView::open(p, None) {
+                    Ok(view) => {
+                        let shape = view.shape();
+                        self.depth = Some(view);
+                        self.set_shape(source, shape, ctx);
+                    }
+                    Err(e) => self.error(format!("could not open {}: {e}", source.label())),
+                }
+                return;
+            }
+        }
         match source.load() {
-            Ok(shape) => self.set_shape(source, shape, ctx),
+            Ok(shape) => {
+                self.depth = None;
+                self.set_shape(source, shape, ctx);
+            }
             Err(e) => self.error(format!("could not open {}: {e}", source.label())),
         }
     }
@@ -556,6 +598,17 @@ impl ViewerApp {
             self.canvas
                 .show(ui, &self.session, &self.settings, &mut commands);
         });
+        if let Some(view) = self.depth.as_mut() {
+            let fingers: Vec<caging_planner::kernel::Vec2> = self
+                .session
+                .fingers
+                .as_ref()
+                .map(|f| f.geometry.fingers.clone())
+                .unwrap_or_default();
+            if let Some(id) = view.ui(&ctx, &fingers) {
+                self.pick_depth_object(id, Some(&ctx));
+            }
+        }
         if let Some(p) = self.dialog.ui(&ctx) {
             commands.push(Command::Open(ShapeSource::File(p)));
         }

@@ -75,7 +75,7 @@ impl FileDialog {
     }
 }
 
-/// Folders, then `.json` / `.png` files, sorted by name.
+/// Folders, then `.json` / `.png` / `.pcd` files, sorted by name.
 fn list(folder: &Path) -> Vec<(PathBuf, bool)> {
     let Ok(entries) = std::fs::read_dir(folder) else {
         return Vec::new();
@@ -86,7 +86,7 @@ fn list(folder: &Path) -> Vec<(PathBuf, bool)> {
         .filter(|(p, dir)| {
             *dir || p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
                 let e = e.to_ascii_lowercase();
-                e == "json" || e == "png"
+                e == "json" || e == "png" || e == "pcd"
             })
         })
         .filter(|(p, _)| {

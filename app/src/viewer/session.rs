@@ -40,6 +40,9 @@ impl ShapeSource {
             Self::Builtin(name) => {
                 builtin::by_name(name).ok_or_else(|| format!("no built-in shape `{name}`"))
             }
+            Self::File(path) if super::depth::is_depth_file(path) => {
+                super::depth::DepthView::open(path, None).map(|v| v.shape())
+            }
             Self::File(path) => load_shape(path).map_err(|e| e.to_string()),
         }
     }
