@@ -52,7 +52,8 @@ pub struct ViewerApp {
     pending: Vec<Command>,
     screenshots: (mpsc::Sender<ExportResult>, mpsc::Receiver<ExportResult>),
     rerun: Option<PathBuf>,
-    depth: Option<super::depth::DepthView>,
+    /// The open depth frame, when the shape is a depth frame's target.
+    pub depth: Option<super::depth::DepthView>,
 }
 
 impl ViewerApp {

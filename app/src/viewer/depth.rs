@@ -129,7 +129,9 @@ impl DepthView {
                 let width = ui.available_width().clamp(200.0, 640.0);
                 let size = egui::vec2(width, width * h as f32 / w as f32);
                 let r = ui.add(
-                    egui::Image::new((tex.id(), size)).sense(egui::Sense::click()),
+                    egui::Image::new((tex.id(), size))
+                        .alt_text("depth frame")
+                        .sense(egui::Sense::click()),
                 );
                 let to_pixel = |p: egui::Pos2| {
                     let q = (p - r.rect.min) / r.rect.size();
