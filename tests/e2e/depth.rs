@@ -9,7 +9,7 @@ use caging_planner::recorder::Stage;
 use rerun::components;
 use rerun::Loggable;
 use serde_json::Value;
-use std::path::PathBuf;
+use std::path::Path;
 
 const FRAMES: [&str; 4] = [
     "frame_20121214T142255.814212",
@@ -42,7 +42,7 @@ fn f64s(v: &Value) -> Vec<f64> {
         .collect()
 }
 
-fn mask(path: &PathBuf) -> (u32, u32, Vec<bool>) {
+fn mask(path: &Path) -> (u32, u32, Vec<bool>) {
     let img = image::open(path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .to_luma8();
@@ -65,7 +65,13 @@ fn kinect_frames_plan_through_the_cli() {
     let dir = TempDir::new("depth-plan");
     for name in FRAMES {
         let m = dir.join(&format!("{name}.png"));
-        let out = caging(&["plan", &pcd(name), "--json", "--mask-out", m.to_str().unwrap()]);
+        let out = caging(&[
+            "plan",
+            &pcd(name),
+            "--json",
+            "--mask-out",
+            m.to_str().unwrap(),
+        ]);
         assert_eq!(out.code, 0, "{name}: {}", out.stderr);
         let j = out.json();
         let d = &j["depth"];
@@ -78,7 +84,11 @@ fn kinect_frames_plan_through_the_cli() {
         assert!(n[1] < -0.5 && n[2] < -0.5, "{name}: normal {n:?}");
         let objects = d["objects"].as_array().unwrap();
         let complete: Vec<&Value> = objects.iter().filter(|o| o["border"] == false).collect();
-        assert!(complete.len() >= 2, "{name}: {} complete objects", complete.len());
+        assert!(
+            complete.len() >= 2,
+            "{name}: {} complete objects",
+            complete.len()
+        );
         assert!(objects.iter().any(|o| o["border"] == true), "{name}");
         for (i, o) in objects.iter().enumerate() {
             assert_eq!(o["id"].as_u64(), Some(i as u64));
@@ -107,7 +117,10 @@ fn kinect_frames_plan_through_the_cli() {
             assert_eq!(f["position"], m["position"]);
             let p = f64s(&m["camera"]);
             let h = n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + off;
-            assert!(h.abs() < 1e-9, "{name}: finger {p:?} is {h} m off the plane");
+            assert!(
+                h.abs() < 1e-9,
+                "{name}: finger {p:?} is {h} m off the plane"
+            );
             let px = f64s(&m["pixel"]);
             assert!((px[0] - (fx * p[0] / p[2] + cx)).abs() < 1e-6);
             assert!((px[1] - (fy * p[1] / p[2] + cy)).abs() < 1e-6);
@@ -118,11 +131,22 @@ fn kinect_frames_plan_through_the_cli() {
         assert_eq!((w, h), (640, 480));
         let count = pixels.iter().filter(|&&p| p).count();
         assert_eq!(count as u64, d["target_mask_pixels"].as_u64().unwrap());
-        assert!(count as u64 >= t["pixels"].as_u64().unwrap(), "{name}: holes are filled");
-        let b: Vec<usize> = t["bbox"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap() as usize).collect();
+        assert!(
+            count as u64 >= t["pixels"].as_u64().unwrap(),
+            "{name}: holes are filled"
+        );
+        let b: Vec<usize> = t["bbox"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
         for (i, _) in pixels.iter().enumerate().filter(|(_, &p)| p) {
             let (c, r) = (i % w as usize, i / w as usize);
-            assert!(c >= b[0] && c <= b[2] && r >= b[1] && r <= b[3], "{name}: mask pixel ({c}, {r}) outside {b:?}");
+            assert!(
+                c >= b[0] && c <= b[2] && r >= b[1] && r <= b[3],
+                "{name}: mask pixel ({c}, {r}) outside {b:?}"
+            );
         }
     }
 }
@@ -137,11 +161,20 @@ fn pixel_mode_plans_in_pixels_with_the_paper_preset() {
     let j = out.json();
     assert_eq!(j["shape"]["units"], "px");
     assert_eq!(j["depth"]["mode"], "pixel");
-    assert!(j["params"]["tau_rule"].to_string().contains("paper"), "{}", j["params"]);
+    assert!(
+        j["params"]["tau_rule"].to_string().contains("paper"),
+        "{}",
+        j["params"]
+    );
     let tau = j["result"]["tau"].as_f64().unwrap();
     // τ² ≥ the paper's absolute threshold 20 · L / 48 px².
     let l = j["shape"]["boundary_length"].as_f64().unwrap();
-    assert!(tau * tau >= 20.0 * l / 48.0 - 1e-6, "τ² {} < {}", tau * tau, 20.0 * l / 48.0);
+    assert!(
+        tau * tau >= 20.0 * l / 48.0 - 1e-6,
+        "τ² {} < {}",
+        tau * tau,
+        20.0 * l / 48.0
+    );
     for m in j["depth"]["fingers"].as_array().unwrap() {
         let q = f64s(&m["position"]);
         let px = f64s(&m["pixel"]);
@@ -158,7 +191,15 @@ fn pcd_and_png_give_the_same_target_mask() {
         let o = caging(&["plan", &pcd(name), "--mask-out", a.to_str().unwrap()]);
         assert_eq!(o.code, 0, "{}", o.stderr);
         let rgb = kinect(&format!("{name}_rgb.png"));
-        let o = caging(&["plan", &png(name), "--depth", "--rgb", &rgb, "--mask-out", b.to_str().unwrap()]);
+        let o = caging(&[
+            "plan",
+            &png(name),
+            "--depth",
+            "--rgb",
+            &rgb,
+            "--mask-out",
+            b.to_str().unwrap(),
+        ]);
         assert_eq!(o.code, 0, "{}", o.stderr);
         let (ma, mb) = (mask(&a), mask(&b));
         assert_eq!((ma.0, ma.1), (mb.0, mb.1));
@@ -177,8 +218,17 @@ fn seeded_depth_runs_are_bit_identical() {
         let m = dir.join(&format!("m{k}.png"));
         let r = dir.join(&format!("r{k}.rrd"));
         let o = caging(&[
-            "plan", &pcd(name), "--solver", "ga", "--seed", "7", "--json",
-            "--mask-out", m.to_str().unwrap(), "--save", r.to_str().unwrap(),
+            "plan",
+            &pcd(name),
+            "--solver",
+            "ga",
+            "--seed",
+            "7",
+            "--json",
+            "--mask-out",
+            m.to_str().unwrap(),
+            "--save",
+            r.to_str().unwrap(),
         ]);
         assert_eq!(o.code, 0, "{}", o.stderr);
         let mut j = o.json();
@@ -202,7 +252,10 @@ fn seeded_depth_runs_are_bit_identical() {
 }
 
 fn positions3(row: &caging_e2e::rrd::Row) -> Vec<[f32; 3]> {
-    let a = row.components.get("Points3D:positions").expect("Points3D:positions");
+    let a = row
+        .components
+        .get("Points3D:positions")
+        .expect("Points3D:positions");
     components::Position3D::from_arrow(a)
         .unwrap()
         .into_iter()
@@ -224,26 +277,59 @@ fn a_depth_recording_reads_back() {
     let rec = Recording::read(&r).unwrap();
     let entities = rec.entities();
     for e in [
-        "depth/image", "depth/rgb", "depth/segmentation", "depth/points", "depth/plane",
-        "depth/target", "world/object", "world/fingers", "world/finger_hull", "plan/fingers",
+        "depth/image",
+        "depth/rgb",
+        "depth/segmentation",
+        "depth/points",
+        "depth/plane",
+        "depth/target",
+        "world/object",
+        "world/fingers",
+        "world/finger_hull",
+        "plan/fingers",
     ] {
         assert!(entities.contains(e), "{e} missing: {entities:?}");
     }
-    for e in ["depth/rgb", "depth/segmentation", "depth/points", "depth/plane", "depth/target"] {
+    for e in [
+        "depth/rgb",
+        "depth/segmentation",
+        "depth/points",
+        "depth/plane",
+        "depth/target",
+    ] {
         assert!(rec.rows_of(e).iter().all(|r| r.is_static), "{e}");
     }
     let img = rec.rows_of("depth/image");
-    assert!(img.iter().any(|r| r.has("Pinhole:image_from_camera")), "{:?}", img.iter().map(|r| r.components.keys().collect::<Vec<_>>()).collect::<Vec<_>>());
+    assert!(
+        img.iter().any(|r| r.has("Pinhole:image_from_camera")),
+        "{:?}",
+        img.iter()
+            .map(|r| r.components.keys().collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    );
     assert!(img.iter().any(|r| r.has("DepthImage:buffer")));
     let pts = positions3(rec.only("depth/points"));
-    assert!(pts.len() > 1000 && pts.len() <= 640 * 480 / 16, "{}", pts.len());
+    assert!(
+        pts.len() > 1000 && pts.len() <= 640 * 480 / 16,
+        "{}",
+        pts.len()
+    );
     let target = positions3(rec.only("depth/target"));
     let mask_px = j["depth"]["target_mask_pixels"].as_u64().unwrap() as usize;
-    assert!(!target.is_empty() && target.len() <= mask_px / 4 + 640, "{} of {mask_px}", target.len());
+    assert!(
+        !target.is_empty() && target.len() <= mask_px / 4 + 640,
+        "{} of {mask_px}",
+        target.len()
+    );
     let row = rec.only("world/fingers");
     assert_eq!(row.time("stage"), Some(Stage::Plan.index()));
     let got = positions3(row);
-    let want: Vec<Vec<f64>> = j["depth"]["fingers"].as_array().unwrap().iter().map(|m| f64s(&m["camera"])).collect();
+    let want: Vec<Vec<f64>> = j["depth"]["fingers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| f64s(&m["camera"]))
+        .collect();
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {
         for i in 0..3 {
@@ -260,12 +346,21 @@ fn assert_bad(args: &[&str], file: &str, problem: &str) {
     let m = dir.join("mask.png");
     let r = dir.join("rec.rrd");
     let mut argv: Vec<&str> = args.to_vec();
-    argv.extend(["--mask-out", m.to_str().unwrap(), "--save", r.to_str().unwrap()]);
+    argv.extend([
+        "--mask-out",
+        m.to_str().unwrap(),
+        "--save",
+        r.to_str().unwrap(),
+    ]);
     let o = caging(&argv);
     assert_eq!(o.code, 2, "{args:?}: {}", o.stderr);
     assert!(o.stdout.is_empty(), "{}", o.stdout);
     assert_eq!(o.stderr.trim_end().lines().count(), 1, "{}", o.stderr);
-    assert!(o.stderr.contains(file) && o.stderr.contains(problem), "{args:?}: {}", o.stderr);
+    assert!(
+        o.stderr.contains(file) && o.stderr.contains(problem),
+        "{args:?}: {}",
+        o.stderr
+    );
     assert!(dir.files().is_empty(), "{:?}", dir.files());
 }
 
@@ -277,7 +372,11 @@ fn bad_depth_input_exits_2_without_output() {
     let full = std::fs::read(pcd(FRAMES[0])).unwrap();
     let cut = dir.join("cut.pcd");
     std::fs::write(&cut, &full[..120]).unwrap();
-    assert_bad(&["plan", cut.to_str().unwrap()], "cut.pcd", "bad PCD header");
+    assert_bad(
+        &["plan", cut.to_str().unwrap()],
+        "cut.pcd",
+        "bad PCD header",
+    );
     // Compressed data cut in half.
     let half = dir.join("half.pcd");
     std::fs::write(&half, &full[..full.len() / 2]).unwrap();
@@ -289,26 +388,64 @@ fn bad_depth_input_exits_2_without_output() {
     bad[at..at + 13].copy_from_slice(b"POINTS 307201");
     let inc = dir.join("inconsistent.pcd");
     std::fs::write(&inc, &bad).unwrap();
-    assert_bad(&["plan", inc.to_str().unwrap()], "inconsistent.pcd", "WIDTH × HEIGHT");
+    assert_bad(
+        &["plan", inc.to_str().unwrap()],
+        "inconsistent.pcd",
+        "WIDTH × HEIGHT",
+    );
     // An 8-bit PNG read as depth.
     let eight = dir.join("eight.png");
-    image::GrayImage::from_pixel(64, 48, image::Luma([100])).save(&eight).unwrap();
-    assert_bad(&["plan", eight.to_str().unwrap(), "--depth"], "eight.png", "16-bit");
+    image::GrayImage::from_pixel(64, 48, image::Luma([100]))
+        .save(&eight)
+        .unwrap();
+    assert_bad(
+        &["plan", eight.to_str().unwrap(), "--depth"],
+        "eight.png",
+        "16-bit",
+    );
     // No valid pixel.
     let zero = dir.join("zero.png");
-    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_pixel(64, 48, image::Luma([0])).save(&zero).unwrap();
-    assert_bad(&["plan", zero.to_str().unwrap(), "--depth"], "zero.png", "no valid depth pixel");
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_pixel(64, 48, image::Luma([0]))
+        .save(&zero)
+        .unwrap();
+    assert_bad(
+        &["plan", zero.to_str().unwrap(), "--depth"],
+        "zero.png",
+        "no valid depth pixel",
+    );
     // A flat floor: a plane, but nothing on it.
     let flat = dir.join("flat.png");
-    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_pixel(160, 120, image::Luma([800])).save(&flat).unwrap();
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_pixel(160, 120, image::Luma([800]))
+        .save(&flat)
+        .unwrap();
     assert_bad(
-        &["plan", flat.to_str().unwrap(), "--depth", "--intrinsics", "131,131,79.5,59.5"],
+        &[
+            "plan",
+            flat.to_str().unwrap(),
+            "--depth",
+            "--intrinsics",
+            "131,131,79.5,59.5",
+        ],
         "flat.png",
         "no object",
     );
     // --object out of range, bad intrinsics.
-    assert_bad(&["plan", &pcd(FRAMES[3]), "--object", "99"], FRAMES[3], "no object 99");
-    assert_bad(&["plan", &png(FRAMES[3]), "--depth", "--intrinsics", "525,0,1,1"], "--intrinsics", "fx,fy,cx,cy");
+    assert_bad(
+        &["plan", &pcd(FRAMES[3]), "--object", "99"],
+        FRAMES[3],
+        "no object 99",
+    );
+    assert_bad(
+        &[
+            "plan",
+            &png(FRAMES[3]),
+            "--depth",
+            "--intrinsics",
+            "525,0,1,1",
+        ],
+        "--intrinsics",
+        "fx,fy,cx,cy",
+    );
 }
 
 /// `caging table1 assets/kinect`: one row per frame with a plan in both modes, then the paper's

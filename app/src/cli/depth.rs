@@ -148,7 +148,9 @@ pub fn run_plan(
     let frame = read_frame(path, depth)?;
     let t = target(&frame, depth)?;
     let report = match save {
-        None => plan_with_recorder(&t.shape, &params, &mut ()).map_err(|e| plan_error(shape, &e))?,
+        None => {
+            plan_with_recorder(&t.shape, &params, &mut ()).map_err(|e| plan_error(shape, &e))?
+        }
         Some(f) => {
             let mut rec = RrdRecorder::create(f, "caging_plan").map_err(CliError::failure)?;
             caging_planner::rrd::depth::log_scene(&mut rec, &frame, &t);
@@ -160,7 +162,8 @@ pub fn run_plan(
         }
     };
     if let Some(m) = &depth.mask_out {
-        let bytes = encode_mask_png(&t.mask).map_err(|e| CliError::failure(format!("{}: {e}", m.display())))?;
+        let bytes = encode_mask_png(&t.mask)
+            .map_err(|e| CliError::failure(format!("{}: {e}", m.display())))?;
         write_atomic(m, &bytes)?;
     }
     if let Some(o) = &depth.overlay {
@@ -274,7 +277,9 @@ pub fn overlay_image(frame: &DepthFrame, t: &DepthTarget, fingers: &[Vec2]) -> i
                 .points()
                 .iter()
                 .flatten()
-                .fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.z), b.max(p.z)));
+                .fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+                    (a.min(p.z), b.max(p.z))
+                });
             frame
                 .points()
                 .iter()
@@ -397,12 +402,19 @@ fn frames_in(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
         .map_err(|e| CliError::input(format!("{}: cannot read the folder: {e}", dir.display())))?;
     let mut files: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
     files.sort();
-    let pcds: Vec<PathBuf> = files.iter().filter(|p| has_ext(p, "pcd")).cloned().collect();
+    let pcds: Vec<PathBuf> = files
+        .iter()
+        .filter(|p| has_ext(p, "pcd"))
+        .cloned()
+        .collect();
     let mut frames = pcds.clone();
     for p in &files {
         let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
         if let Some(stem) = name.strip_suffix("_depth_mm.png") {
-            if !pcds.iter().any(|q| q.file_stem().and_then(|s| s.to_str()) == Some(stem)) {
+            if !pcds
+                .iter()
+                .any(|q| q.file_stem().and_then(|s| s.to_str()) == Some(stem))
+            {
                 frames.push(p.clone());
             }
         }
@@ -479,11 +491,16 @@ pub fn run_table1(args: Table1Args, out: &mut dyn Write) -> CliResult {
         let source = f.display().to_string();
         let frame = read_frame(f, &DepthFlags::default())?;
         let start = Instant::now();
-        let scene = caging_planner::depth::analyse(&frame, &Default::default())
-            .map_err(CliError::input)?;
+        let scene =
+            caging_planner::depth::analyse(&frame, &Default::default()).map_err(CliError::input)?;
         let seg_ms = start.elapsed().as_secs_f64() * 1e3;
         let ids: Vec<usize> = if args.all_objects {
-            scene.objects().iter().filter(|o| !o.border).map(|o| o.id).collect()
+            scene
+                .objects()
+                .iter()
+                .filter(|o| !o.border)
+                .map(|o| o.id)
+                .collect()
         } else {
             vec![scene.target(None).map_err(CliError::input)?]
         };

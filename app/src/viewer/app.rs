@@ -242,7 +242,9 @@ impl ViewerApp {
 
     /// Makes object `id` of the open depth frame the target and plans its footprint.
     fn pick_depth_object(&mut self, id: usize, ctx: Option<&egui::Context>) {
-        let Some(view) = self.depth.as_mut() else { return };
+        let Some(view) = self.depth.as_mut() else {
+            return;
+        };
         match view.retarget(id) {
             Ok(()) => {
                 let shape = view.shape();

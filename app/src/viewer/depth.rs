@@ -122,7 +122,9 @@ impl DepthView {
             .show(ctx, |ui| {
                 ui.label(format!(
                     "{} · {} objects · target {} (click an object to plan it)",
-                    self.path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+                    self.path
+                        .file_name()
+                        .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
                     objects.len(),
                     self.target.target
                 ));

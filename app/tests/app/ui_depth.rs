@@ -41,13 +41,28 @@ fn a_dropped_depth_frame_plans_and_a_click_retargets() {
         let app = h.state();
         let view = app.depth.as_ref().expect("a depth view");
         assert_eq!(app.session.shape.units().as_str(), "m");
-        assert!(app.session.analysis.as_ref().unwrap().report.plan().is_some());
+        assert!(app
+            .session
+            .analysis
+            .as_ref()
+            .unwrap()
+            .report
+            .plan()
+            .is_some());
         let t = view.target.target;
         assert_eq!(Some(t), view.target.scene.default_target());
-        assert_eq!(app.session.shape.name(), format!("milk_cartoon_all_small_clorox#{t}"));
+        assert_eq!(
+            app.session.shape.name(),
+            format!("milk_cartoon_all_small_clorox#{t}")
+        );
         let seg = &view.target.scene.segmentation;
         // A pixel of another complete object, well inside it (its 8 neighbours are it too).
-        let other = seg.objects.iter().find(|o| !o.border && o.id != t).unwrap().id;
+        let other = seg
+            .objects
+            .iter()
+            .find(|o| !o.border && o.id != t)
+            .unwrap()
+            .id;
         let (w, hgt) = (seg.width, seg.height);
         let pixel = (1..hgt - 1)
             .flat_map(|r| (1..w - 1).map(move |c| (c, r)))
@@ -83,7 +98,10 @@ fn a_dropped_depth_frame_plans_and_a_click_retargets() {
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.depth.as_ref().unwrap().target.target, other);
-    assert_eq!(app.session.shape.name(), format!("milk_cartoon_all_small_clorox#{other}"));
+    assert_eq!(
+        app.session.shape.name(),
+        format!("milk_cartoon_all_small_clorox#{other}")
+    );
     assert!(app.session.analysis.is_some());
     h.get_by_label_contains(&format!("target {other} (click an object"));
 }

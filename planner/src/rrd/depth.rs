@@ -23,7 +23,9 @@ use crate::outcome::PlanReport;
 use crate::recorder::Stage;
 use crate::report::depth::map_back;
 use rerun::datatypes::{ChannelDatatype, ImageFormat};
-use rerun::{DepthImage, Image, LineStrips3D, Pinhole, Points3D, SegmentationImage, ViewCoordinates};
+use rerun::{
+    DepthImage, Image, LineStrips3D, Pinhole, Points3D, SegmentationImage, ViewCoordinates,
+};
 
 /// Scene points: every `POINT_STRIDE`-th row and column.
 pub const POINT_STRIDE: usize = 4;
@@ -173,8 +175,15 @@ fn plane_grid(frame: &DepthFrame, t: &DepthTarget) -> LineStrips3D {
 /// Logs the planned outline and the fingers on the plane (`world/*`, stage = plan).
 pub fn log_plan(rec: &mut RrdRecorder, t: &DepthTarget, report: &PlanReport) {
     let lg = &mut rec.logger;
-    let to3 = |q: Vec2| map_back(t, q).map(|m| [m.camera[0] as f32, m.camera[1] as f32, m.camera[2] as f32]);
-    let mut outline: Vec<[f32; 3]> = t.shape.outer_polygon(64).into_iter().filter_map(to3).collect();
+    let to3 = |q: Vec2| {
+        map_back(t, q).map(|m| [m.camera[0] as f32, m.camera[1] as f32, m.camera[2] as f32])
+    };
+    let mut outline: Vec<[f32; 3]> = t
+        .shape
+        .outer_polygon(64)
+        .into_iter()
+        .filter_map(to3)
+        .collect();
     if let Some(&first) = outline.first() {
         outline.push(first);
     }
@@ -186,7 +195,11 @@ pub fn log_plan(rec: &mut RrdRecorder, t: &DepthTarget, report: &PlanReport) {
             .with_radii([0.001f32]),
     );
     let Some(plan) = report.plan() else { return };
-    let fingers: Vec<[f32; 3]> = plan.fingers.iter().filter_map(|f| to3(f.position)).collect();
+    let fingers: Vec<[f32; 3]> = plan
+        .fingers
+        .iter()
+        .filter_map(|f| to3(f.position))
+        .collect();
     let colors: Vec<[u8; 4]> = (0..fingers.len()).map(finger_color).collect();
     let radius = if t.footprint.is_some() && report.params.finger_radius > 0.0 {
         report.params.finger_radius as f32
@@ -200,7 +213,9 @@ pub fn log_plan(rec: &mut RrdRecorder, t: &DepthTarget, report: &PlanReport) {
     lg.emit_stage(
         paths::WORLD_FINGERS,
         Stage::Plan,
-        &Points3D::new(fingers).with_colors(colors).with_radii([radius]),
+        &Points3D::new(fingers)
+            .with_colors(colors)
+            .with_radii([radius]),
     );
     lg.emit_stage(
         paths::WORLD_FINGER_HULL,
