@@ -14,6 +14,8 @@ mod contract;
 mod corpus;
 /// Same input and seed, same content.
 mod determinism;
+/// Depth frames through the CLI (issue 11).
+mod depth;
 /// The GA's generations in a recording.
 mod ga;
 /// Plan recordings: layout and agreement with the JSON.

@@ -106,6 +106,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
             flags: super::common::PlanFlags::default(),
             json: false,
             save: None,
+            depth: Default::default(),
         };
         return super::plan::run(args, out);
     }

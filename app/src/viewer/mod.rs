@@ -25,6 +25,7 @@
 pub mod analysis;
 pub mod app;
 pub mod canvas;
+pub mod depth;
 pub mod export;
 pub mod file_dialog;
 pub mod inspector;

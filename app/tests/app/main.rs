@@ -4,6 +4,8 @@
 mod plan3d;
 mod process;
 mod ui;
+/// The viewer on a depth frame (issue 11).
+mod ui_depth;
 mod view3d;
 
 /// Rerun's reader of `.rrd` files, shared with the end-to-end suite (`tests/rrd.rs`).
