@@ -34,6 +34,9 @@ pub struct Attempt {
     pub chosen: Option<MinScatter>,
     /// Wall time of the attempt, in milliseconds.
     pub millis: f64,
+    /// Why a hull plan of this attempt was not accepted (concave targets: no re-searched set
+    /// certified on the true object), absent otherwise.
+    pub note: Option<String>,
 }
 
 /// Why no cage was found.
@@ -129,6 +132,21 @@ pub fn et_planning(
     solver: &mut dyn SetSearch,
     obs: &mut dyn AttemptObserver,
 ) -> Result<(Vec<Attempt>, Selection), EtError> {
+    et_planning_gated(table, params, ctx, solver, obs, &mut |_| Ok(()))
+}
+
+/// Algorithm 1 where each attempt's least-scatter set must also pass `gate` (concave targets:
+/// its re-searched set certified on the true object, DESIGN §4). A refused set leaves the
+/// attempt not accepted, with the gate's reason as its note, and the next finger count is
+/// tried. `et_planning` is this with a gate that accepts everything.
+pub fn et_planning_gated(
+    table: &PairTable,
+    params: &EtParams,
+    ctx: &TauContext,
+    solver: &mut dyn SetSearch,
+    obs: &mut dyn AttemptObserver,
+    gate: &mut dyn FnMut(&MinScatter) -> Result<(), String>,
+) -> Result<(Vec<Attempt>, Selection), EtError> {
     let tol = MARGIN_REL_TOL * table.scale();
     let mut attempts = Vec::new();
     let mut best_overall: Option<(MaxMargin, Threshold)> = None;
@@ -143,6 +161,7 @@ pub fn et_planning(
             accepted: false,
             chosen: None,
             millis: 0.0,
+            note: None,
         };
         if let Some(max) = max {
             let threshold = params.tau.threshold(max.margin, ctx)?;
@@ -151,6 +170,12 @@ pub fn et_planning(
                 let chosen =
                     solver.min_scatter(table, n, threshold.tau + tol, params.scatter, obs)?;
                 attempt.accepted = chosen.is_some();
+                if let Some(c) = &chosen {
+                    if let Err(note) = gate(c) {
+                        attempt.accepted = false;
+                        attempt.note = Some(note);
+                    }
+                }
                 attempt.chosen = chosen;
             }
             let improves = best_overall
@@ -162,7 +187,7 @@ pub fn et_planning(
         }
         attempt.millis = start.elapsed().as_secs_f64() * 1e3;
         obs.attempt(&attempt);
-        let chosen = attempt.chosen.clone();
+        let chosen = attempt.chosen.clone().filter(|_| attempt.accepted);
         attempts.push(attempt);
         if let Some(chosen) = chosen {
             let index = attempts.len() - 1;

@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod boundary;
+pub mod concave;
 pub mod convexify;
 pub mod cspace;
 pub mod depth;

@@ -3,6 +3,7 @@
 //! fills it in, the recorders, the JSON report and the viewer read it.
 
 use crate::boundary::BoundaryCloud;
+use crate::concave::ConcaveReport;
 use crate::convexify::Convexified;
 use crate::cspace::{cc_intersection, PairTable};
 use crate::etplanning::{Attempt, NoCageReason};
@@ -25,11 +26,18 @@ pub struct PlannedFinger {
     pub contact: Vec2,
     /// Outward normal at the contact.
     pub normal: Vec2,
-    /// Finger margin `a_k`.
+    /// Finger margin `a_k` (of the hull plan, for a concave target).
     pub margin: f64,
+    /// Whether the concave re-search moved it into a pocket (DESIGN §4).
+    pub researched: bool,
+    /// Whether its contact lies on the true object (always for convex targets; for concave
+    /// ones, false when it stays on a bridge and touches air).
+    pub on_object: bool,
 }
 
-/// A cage: the chosen fingers and their numbers.
+/// A cage: the chosen fingers and their numbers. For a concave target the fingers are the
+/// re-searched ones and `margin`, `tau`, `global_max` and `evaluation` are the hull plan's
+/// (`b_hull`); the true object's margins are in [`PlanReport::concave`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
     /// Fingers in CCW order.
@@ -104,6 +112,8 @@ pub struct PlanReport {
     pub outcome: PlanOutcome,
     /// Timings.
     pub timing: Timing,
+    /// The concave stage (pockets, re-search, certification), for concave targets.
+    pub concave: Option<ConcaveReport>,
 }
 
 impl PlanReport {

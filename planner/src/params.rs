@@ -6,6 +6,7 @@
 //! Validation reports every problem at once, in words that name parameters, not flags.
 
 use crate::boundary::BoundaryParams;
+use crate::concave::ConcaveParams;
 use crate::convexify::ConvexifyParams;
 use crate::input::Shape;
 use crate::margin::ScatterKind;
@@ -45,6 +46,8 @@ pub struct PlanParams {
     pub convexify: ConvexifyParams,
     /// Genetic algorithm (used by the `ga` solver, and by `auto` beyond 1200 pivots).
     pub ga: GaParams,
+    /// Re-search and certification of concave targets (DESIGN §4).
+    pub concave: ConcaveParams,
 }
 
 impl Default for PlanParams {
@@ -62,6 +65,7 @@ impl Default for PlanParams {
             boundary: BoundaryParams::default(),
             convexify: ConvexifyParams::default(),
             ga: GaParams::default(),
+            concave: ConcaveParams::default(),
         }
     }
 }
@@ -146,6 +150,9 @@ pub enum ParamProblem {
     /// A GA parameter.
     #[error(transparent)]
     Ga(#[from] GaProblem),
+    /// A parameter of the concave re-search (or of its verifier).
+    #[error("concave re-search: {0}")]
+    Concave(String),
     /// The τ rule's parameters, or the rule cannot be applied to the shape's units.
     #[error(transparent)]
     Tau(#[from] TauError),
@@ -220,7 +227,32 @@ impl PlanParams {
         if let Err(e) = self.tau.validate_numbers() {
             p.push(ParamProblem::Tau(e));
         }
+        self.concave_problems(&mut p);
         p
+    }
+
+    fn concave_problems(&self, p: &mut Vec<ParamProblem>) {
+        let c = &self.concave;
+        if !(c.candidate_step_rel.is_finite() && c.candidate_step_rel > 0.0) {
+            p.push(ParamProblem::Concave(format!(
+                "candidate step {} must be positive",
+                c.candidate_step_rel
+            )));
+        }
+        if !(c.on_object_rel.is_finite() && c.on_object_rel >= 0.0) {
+            p.push(ParamProblem::Concave(format!(
+                "on-object tolerance {} must be a finite number ≥ 0",
+                c.on_object_rel
+            )));
+        }
+        if c.max_combinations == 0 || c.max_verifications == 0 {
+            p.push(ParamProblem::Concave(
+                "max combinations and max verifications must be at least 1".into(),
+            ));
+        }
+        if let Err(e) = c.verify.validate() {
+            p.push(ParamProblem::Concave(e.to_string()));
+        }
     }
 
     fn pivot_problems(&self, p: &mut Vec<ParamProblem>) {

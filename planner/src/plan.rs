@@ -9,18 +9,21 @@ pub use crate::outcome::{Plan, PlanGeometry, PlanOutcome, PlanReport, PlannedFin
 pub use crate::params::{ParamProblem, PlanError, PlanParams, MAX_FINGERS};
 
 use crate::boundary::BoundaryCloud;
+use crate::concave::{research, ConcaveReport, ConcaveSetup, HullFinger, Research};
 use crate::convexify::{convexify, Convexified};
 use crate::cspace::PairTable;
-use crate::etplanning::{et_planning, EtError, EtParams, Selection};
+use crate::etplanning::{et_planning, et_planning_gated, EtError, EtParams, Selection};
 use crate::hull::RoundedConvex;
-use crate::input::Shape;
+use crate::input::{Outline, Shape};
+use crate::kernel::{bbox_diagonal, Vec2};
+use crate::verify::{offset_margins, Pose, Verifier, VerifyParams};
 use crate::margin::evaluate_pivot_set;
 use crate::pivots::{resample_pivots, Pivots};
 use crate::recorder::Recorder;
 use crate::search::exact::Exact;
 use crate::search::exhaustive::Exhaustive;
 use crate::search::ga::Ga;
-use crate::search::{SetSearch, SolverKind};
+use crate::search::{MinScatter, SetSearch, SolverKind};
 use crate::tau::TauContext;
 use std::time::Instant;
 
@@ -142,47 +145,201 @@ pub fn plan_with_recorder(
     let solver_kind = params.solver.resolve(params.pivots);
     let mut solver = make_solver(solver_kind, params.pivots, params);
     let et = Prepared::et_params(params);
-    let (attempts, selection) =
-        et_planning(&table, &et, &ctx, solver.as_mut(), rec).map_err(|e| match e {
-            EtError::Cancelled(c) => PlanError::Cancelled(c),
-            EtError::Tau(t) => PlanError::InvalidParams(vec![ParamProblem::Tau(t)]),
-        })?;
-    timing.search = ms(t);
+    let map_err = |e| match e {
+        EtError::Cancelled(c) => PlanError::Cancelled(c),
+        EtError::Tau(t) => PlanError::InvalidParams(vec![ParamProblem::Tau(t)]),
+    };
+    let concave_target = !convexified.convex
+        && params.concave.research
+        && matches!(shape.outline(), Outline::Polygon { .. });
+    if !concave_target {
+        let (attempts, selection) =
+            et_planning(&table, &et, &ctx, solver.as_mut(), rec).map_err(map_err)?;
+        timing.search = ms(t);
+        let outcome = match selection {
+            Selection::Caged { chosen, attempt } => PlanOutcome::Caged(hull_plan(
+                &table, &pivots, &attempts, &chosen, attempt, params,
+            )),
+            Selection::NoCage { best, reason } => PlanOutcome::NoCage {
+                best: best.map(|b| (b.fingers, b.margin)),
+                reason,
+            },
+        };
+        timing.total = ms(t0);
+        let report = PlanReport {
+            shape: shape.clone(),
+            params: params.clone(),
+            solver: solver_kind,
+            cloud,
+            convexified,
+            pivots,
+            difference_body,
+            table,
+            attempts,
+            outcome,
+            timing,
+            concave: None,
+        };
+        rec.outcome(&report);
+        return Ok(report);
+    }
 
-    let outcome = match selection {
-        Selection::Caged { chosen, attempt } => {
-            let evaluation = evaluate_pivot_set(&table, &chosen.fingers, params.scatter);
-            let fingers = chosen
+    // Concave target (DESIGN §4): every hull plan is re-searched and certified on the true object.
+    let dp_epsilon = match shape.outline() {
+        Outline::Polygon { traced: true, .. } => params.convexify.traced_epsilon_px,
+        _ => params.convexify.polygon_epsilon_rel * bbox_diagonal(&cloud.points),
+    };
+    let setup = ConcaveSetup::new(
+        shape,
+        &cloud,
+        &convexified.hull.core,
+        pivots.step,
+        params.finger_radius,
+        dp_epsilon,
+        &params.concave,
+    );
+    let c = &params.concave;
+    let flat = VerifyParams {
+        max_slices: c.verify.slices,
+        ..c.verify.clone()
+    };
+    let bad = |e: crate::verify::VerifyError| {
+        PlanError::InvalidParams(vec![ParamProblem::Concave(e.to_string())])
+    };
+    let mut verifier = Verifier::new(&setup.object, params.finger_radius, &flat).map_err(bad)?;
+    let mut refining =
+        Verifier::new(&setup.object, params.finger_radius, &c.verify).map_err(bad)?;
+    let mut researches: Vec<(usize, Research)> = Vec::new();
+    let mut research_ms = 0.0;
+    let (mut attempts, selection) = {
+        let mut gate = |c: &MinScatter| -> Result<(), String> {
+            let t = Instant::now();
+            let hull: Vec<HullFinger> = c
                 .fingers
                 .iter()
-                .zip(&evaluation.finger_margins)
-                .map(|(&i, &margin)| {
+                .map(|&i| {
                     let p = &pivots.list[i];
-                    PlannedFinger {
+                    HullFinger {
                         pivot: i,
-                        position: p.position,
                         contact: p.contact,
                         normal: p.normal,
-                        margin,
+                        position: p.position,
                     }
                 })
                 .collect();
-            let a = &attempts[attempt];
-            PlanOutcome::Caged(Plan {
-                fingers,
-                margin: chosen.margin,
-                scatter: chosen.scatter,
-                tau: a.threshold.map_or(0.0, |t| t.tau),
-                global_max: a.global_max.unwrap_or(chosen.margin),
-                attempt,
-                evaluation,
-            })
+            let mut rctx = research::Context {
+                cloud: &cloud,
+                pockets: &setup.pockets,
+                candidates: &setup.candidates,
+                verifier: &mut verifier,
+                refining: &mut refining,
+                tolerance: setup.tolerance,
+                scatter: params.scatter,
+            };
+            let r = research(&mut rctx, &hull, &params.concave);
+            let verdict = if r.certified {
+                Ok(())
+            } else {
+                Err(r.note.clone().unwrap_or_default())
+            };
+            researches.push((c.fingers.len(), r));
+            research_ms += ms(t);
+            verdict
+        };
+        et_planning_gated(&table, &et, &ctx, solver.as_mut(), rec, &mut gate).map_err(map_err)?
+    };
+    timing.search = ms(t);
+
+    // Algorithm 1 on the hull alone, as the convex pipeline reports it.
+    let first_hull = attempts.iter().position(|a| a.chosen.is_some());
+    let hull_attempts: Vec<_> = attempts[..first_hull.map_or(attempts.len(), |i| i + 1)]
+        .iter()
+        .map(|a| {
+            let mut a = a.clone();
+            a.accepted = a.chosen.is_some();
+            a.note = None;
+            a
+        })
+        .collect();
+    let hull_outcome = match first_hull {
+        Some(i) => {
+            let chosen = attempts[i].chosen.clone().expect("hull plan");
+            PlanOutcome::Caged(hull_plan(&table, &pivots, &attempts, &chosen, i, params))
         }
-        Selection::NoCage { best, reason } => PlanOutcome::NoCage {
-            best: best.map(|b| (b.fingers, b.margin)),
-            reason,
+        None => match &selection {
+            Selection::NoCage { best, reason } => PlanOutcome::NoCage {
+                best: best.as_ref().map(|b| (b.fingers.clone(), b.margin)),
+                reason: reason.clone(),
+            },
+            Selection::Caged { .. } => unreachable!("a caged selection has a hull plan"),
         },
     };
+    let (plan_attempt, certified) = match &selection {
+        Selection::Caged { attempt, .. } => (Some(*attempt), true),
+        Selection::NoCage { .. } => (first_hull, false),
+    };
+    let mut margins = None;
+    let mut margins_millis = 0.0;
+    let outcome = match plan_attempt {
+        None => hull_outcome.clone(),
+        Some(i) => {
+            attempts[i].accepted = true;
+            let chosen = attempts[i].chosen.clone().expect("hull plan");
+            let mut plan = hull_plan(&table, &pivots, &attempts, &chosen, i, params);
+            let research = &researches
+                .iter()
+                .find(|(n, _)| *n == chosen.fingers.len())
+                .expect("every hull plan was re-searched")
+                .1;
+            for (f, r) in plan.fingers.iter_mut().zip(&research.fingers) {
+                f.position = r.position;
+                f.contact = r.contact;
+                f.normal = r.normal;
+                f.researched = r.researched;
+                f.on_object = r.on_object;
+            }
+            plan.scatter = research.scatter;
+            if certified && params.concave.margins {
+                let t = Instant::now();
+                let pos: Vec<Vec2> = plan.fingers.iter().map(|f| f.position).collect();
+                let nor: Vec<Vec2> = plan.fingers.iter().map(|f| f.normal).collect();
+                margins = offset_margins(
+                    &setup.object,
+                    &pos,
+                    &nor,
+                    params.finger_radius,
+                    Pose::default(),
+                    Some(plan.margin),
+                    &params.concave.verify,
+                )
+                .ok();
+                margins_millis = ms(t);
+            }
+            PlanOutcome::Caged(plan)
+        }
+    };
+    let b_hull = match &outcome {
+        PlanOutcome::Caged(p) => Some(p.margin),
+        PlanOutcome::NoCage { .. } => None,
+    };
+    let note = concave_note(&outcome, &researches, certified, plan_attempt.is_some());
+    let concave = ConcaveReport {
+        solidity: convexified.solidity,
+        pockets: setup.pockets.clone(),
+        candidates: setup.candidates.clone(),
+        tolerance: setup.tolerance,
+        researches,
+        b_hull,
+        certified: certified && plan_attempt.is_some(),
+        margins,
+        note,
+        hull_attempts,
+        hull_outcome,
+        millis: research_ms,
+        margins_millis,
+    };
+    drop(verifier);
+    drop(refining);
     timing.total = ms(t0);
     let report = PlanReport {
         shape: shape.clone(),
@@ -196,7 +353,96 @@ pub fn plan_with_recorder(
         attempts,
         outcome,
         timing,
+        concave: Some(concave),
     };
     rec.outcome(&report);
     Ok(report)
+}
+
+/// The plan of hull set `chosen` from attempt `attempt`.
+fn hull_plan(
+    table: &PairTable,
+    pivots: &Pivots,
+    attempts: &[crate::etplanning::Attempt],
+    chosen: &MinScatter,
+    attempt: usize,
+    params: &PlanParams,
+) -> Plan {
+    let evaluation = evaluate_pivot_set(table, &chosen.fingers, params.scatter);
+    let fingers = chosen
+        .fingers
+        .iter()
+        .zip(&evaluation.finger_margins)
+        .map(|(&i, &margin)| {
+            let p = &pivots.list[i];
+            PlannedFinger {
+                pivot: i,
+                position: p.position,
+                contact: p.contact,
+                normal: p.normal,
+                margin,
+                researched: false,
+                on_object: true,
+            }
+        })
+        .collect();
+    let a = &attempts[attempt];
+    Plan {
+        fingers,
+        margin: chosen.margin,
+        scatter: chosen.scatter,
+        tau: a.threshold.map_or(0.0, |t| t.tau),
+        global_max: a.global_max.unwrap_or(chosen.margin),
+        attempt,
+        evaluation,
+    }
+}
+
+/// What the concave stage says about the plan, in words.
+fn concave_note(
+    outcome: &PlanOutcome,
+    researches: &[(usize, Research)],
+    certified: bool,
+    planned: bool,
+) -> String {
+    let PlanOutcome::Caged(p) = outcome else {
+        return "no hull plan to re-search".into();
+    };
+    let moved: Vec<String> = p
+        .fingers
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.researched)
+        .map(|(k, _)| k.to_string())
+        .collect();
+    if certified && planned {
+        let tried: Vec<String> = researches
+            .iter()
+            .filter(|(_, r)| !r.certified)
+            .map(|(n, _)| n.to_string())
+            .collect();
+        format!(
+            "{} fingers certified caged on the true object{}{}",
+            p.fingers.len(),
+            if moved.is_empty() {
+                ", none re-searched".to_string()
+            } else {
+                format!(", re-searched in pockets: {}", moved.join(", "))
+            },
+            if tried.is_empty() {
+                String::new()
+            } else {
+                format!(" (no certified set with {} fingers)", tried.join(", "))
+            }
+        )
+    } else {
+        let why: Vec<String> = researches
+            .iter()
+            .map(|(n, r)| format!("{n} fingers: {}", r.note.clone().unwrap_or_default()))
+            .collect();
+        format!(
+            "not certified on the true object; hull plan kept ({})",
+            why.join("; ")
+        )
+    }
 }

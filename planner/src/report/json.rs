@@ -50,6 +50,9 @@ pub struct PlanJson {
     /// Why there is no cage (absent when there is one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub no_cage: Option<NoCageJson>,
+    /// The concave stage (DESIGN §4): absent for convex targets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<ConcaveJson>,
     /// Stage timings in milliseconds.
     pub timing_ms: TimingJson,
 }
@@ -146,6 +149,9 @@ pub struct AttemptJson {
     pub tau_px2: Option<f64>,
     /// Whether the plan uses this finger count.
     pub accepted: bool,
+    /// Why its hull plan was not accepted (concave targets), absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// Wall time, ms.
     pub ms: f64,
 }
@@ -160,6 +166,7 @@ impl AttemptJson {
             tau_abs: a.threshold.map(|t| t.tau_abs),
             tau_px2: a.threshold.and_then(|t| t.tau_px2),
             accepted: a.accepted,
+            note: a.note.clone(),
             ms: a.millis,
         }
     }
@@ -176,8 +183,52 @@ pub struct FingerJson {
     pub contact: Xy,
     /// Outward normal.
     pub normal: Xy,
-    /// Finger margin `a_k`.
+    /// Finger margin `a_k` (the hull plan's, for a concave target).
     pub margin: f64,
+    /// Whether the concave re-search moved it into a pocket.
+    #[serde(default)]
+    pub researched: bool,
+    /// Whether its contact lies on the true object.
+    #[serde(default = "yes")]
+    pub on_object: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// One pocket of a concave target.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PocketJson {
+    /// The bridging hull edge, CCW.
+    pub bridge: [Xy; 2],
+    /// The stretch of true boundary under it, CCW from `bridge[0]` to `bridge[1]`.
+    pub boundary: Vec<Xy>,
+    /// Its largest distance from the bridge.
+    pub depth: f64,
+}
+
+/// `concave`: the re-search and what was certified on the true object (DESIGN §4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConcaveJson {
+    /// Object area / hull area.
+    pub solidity: f64,
+    /// The pockets.
+    pub pockets: Vec<PocketJson>,
+    /// The hull plan's margin (`null` without a hull plan).
+    pub b_hull: Option<f64>,
+    /// Translational offset margin of the true object (`null` when not certified).
+    pub d_t: Option<f64>,
+    /// SE(2) offset margin of the true object (`null` when not certified).
+    pub d_star: Option<f64>,
+    /// Whether `result.fingers` are certified caged on the true object.
+    pub certified: bool,
+    /// Where each finger of `result` started on the hull, in order.
+    pub hull_fingers: Vec<Xy>,
+    /// What happened, in words.
+    pub note: String,
+    /// Re-search and certification time, ms.
+    pub ms: f64,
 }
 
 /// `result`.
@@ -242,6 +293,8 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
                         contact: xy(f.contact),
                         normal: xy(f.normal),
                         margin: f.margin,
+                        researched: f.researched,
+                        on_object: f.on_object,
                     })
                     .collect(),
                 margin: p.margin,
@@ -262,6 +315,37 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
             }),
         ),
     };
+    let concave = r.concave.as_ref().map(|c| {
+        let bracket = |f: fn(&crate::verify::OffsetMargins) -> Option<&crate::verify::Bracket>| {
+            c.margins.as_ref().and_then(f).map(|b| b.caged)
+        };
+        ConcaveJson {
+            solidity: c.solidity,
+            pockets: c
+                .pockets
+                .iter()
+                .map(|p| PocketJson {
+                    bridge: [xy(p.bridge[0]), xy(p.bridge[1])],
+                    boundary: p.boundary.iter().copied().map(xy).collect(),
+                    depth: p.depth,
+                })
+                .collect(),
+            b_hull: c.b_hull,
+            d_t: bracket(|m| m.d_t.as_ref()),
+            d_star: bracket(|m| m.d_star.as_ref()),
+            certified: c.certified,
+            hull_fingers: match &r.outcome {
+                PlanOutcome::Caged(p) => p
+                    .fingers
+                    .iter()
+                    .map(|f| xy(r.pivots.list[f.pivot].position))
+                    .collect(),
+                PlanOutcome::NoCage { .. } => Vec::new(),
+            },
+            note: c.note.clone(),
+            ms: c.millis + c.margins_millis,
+        }
+    });
     let t = &r.timing;
     PlanJson {
         schema: PLAN_SCHEMA.into(),
@@ -303,6 +387,7 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
         attempts: r.attempts.iter().map(AttemptJson::of).collect(),
         result,
         no_cage,
+        concave,
         timing_ms: TimingJson {
             total: t.total,
             boundary: t.boundary,

@@ -38,14 +38,45 @@ pub fn summary_markdown(r: &PlanReport) -> String {
             s.push_str("| finger | pivot | x | y | margin a_k |\n|---|---|---|---|---|\n");
             for (k, f) in p.fingers.iter().enumerate() {
                 s.push_str(&format!(
-                    "| {k} | {} | {:.6} | {:.6} | {:.6} |\n",
-                    f.pivot, f.position.x, f.position.y, f.margin
+                    "| {k}{} | {} | {:.6} | {:.6} | {:.6} |\n",
+                    finger_mark(f),
+                    f.pivot,
+                    f.position.x,
+                    f.position.y,
+                    f.margin
                 ));
             }
         }
         PlanOutcome::NoCage { reason, .. } => s.push_str(&format!("\n**No cage**: {reason}\n")),
     }
+    if let Some(c) = &r.concave {
+        s.push_str(&format!("\n**Concave target** ({} pockets): {}\n", c.pockets.len(), c.note));
+        s.push_str(&concave_margins(r, c));
+        s.push_str("\n(`*` re-searched into a pocket, `!` touches air)\n");
+    }
     s
+}
+
+/// `*` for a re-searched finger, `!` for one touching air, nothing otherwise.
+fn finger_mark(f: &crate::outcome::PlannedFinger) -> &'static str {
+    match (f.researched, f.on_object) {
+        (true, _) => "*",
+        (false, false) => "!",
+        (false, true) => "",
+    }
+}
+
+/// The honest margins of a concave plan: `b_hull` against the true object's `d_t`, `d*`.
+fn concave_margins(r: &PlanReport, c: &crate::concave::ConcaveReport) -> String {
+    let u = r.shape.units();
+    let f = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.6} {u}"));
+    let m = c.margins.as_ref();
+    format!(
+        "b_hull {} (the hull's, not the object's); true object: d_t {}, d* {}\n",
+        f(c.b_hull),
+        f(m.and_then(|m| m.d_t.as_ref()).map(|b| b.caged)),
+        f(m.and_then(|m| m.d_star.as_ref()).map(|b| b.caged)),
+    )
 }
 
 /// The human-readable table `caging plan` prints.
@@ -58,7 +89,7 @@ pub fn plan_table(r: &PlanReport) -> String {
         if r.convexified.convex {
             "convex"
         } else {
-            "concave: planned on its hull"
+            "concave: planned on its hull, re-searched on its pockets"
         },
         r.convexified.solidity
     );
@@ -93,7 +124,7 @@ pub fn plan_table(r: &PlanReport) -> String {
             for (k, f) in p.fingers.iter().enumerate() {
                 s.push_str(&format!(
                     "{:>6} {:>6} {:>12.6} {:>12.6} {:>12.2} {:>12.6}\n",
-                    k,
+                    format!("{k}{}", finger_mark(f)),
                     f.pivot,
                     f.position.x,
                     f.position.y,
@@ -107,6 +138,14 @@ pub fn plan_table(r: &PlanReport) -> String {
             ));
         }
         PlanOutcome::NoCage { reason, .. } => s.push_str(&format!("\nno cage: {reason}\n")),
+    }
+    if let Some(c) = &r.concave {
+        s.push_str(&format!(
+            "concave    {} pockets; {}\n           {}           (* re-searched into a pocket, ! touches air)\n",
+            c.pockets.len(),
+            c.note,
+            concave_margins(r, c)
+        ));
     }
     s.push_str(&format!("time       {:.3} ms\n", r.timing.total));
     s

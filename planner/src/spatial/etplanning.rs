@@ -175,6 +175,7 @@ pub fn et_planning_spatial(
             accepted: chosen.is_some(),
             chosen: chosen.clone(),
             millis,
+            note: None,
         });
         attempts.push(Attempt3 {
             fingers: n,

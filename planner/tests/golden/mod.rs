@@ -178,9 +178,25 @@ fn compare(r: &PlanReport, g: &Value, what: &str) {
             same_xy(p.position, e, &format!("{what} pivot {k}"));
         }
     }
+    // A concave target is re-searched after Algorithm 1 on its hull; the hull stage alone (its
+    // attempts up to the first hull plan, and that plan) must still match the baseline, and a
+    // convex target has no concave stage at all.
+    let (hull_attempts, hull_outcome) = match &r.concave {
+        Some(c) => {
+            assert!(!r.convexified.convex, "{what}: concave stage on a convex target");
+            (&c.hull_attempts, &c.hull_outcome)
+        }
+        None => {
+            assert!(
+                r.convexified.convex || matches!(r.shape.outline(), caging_planner::input::Outline::Circle { .. }),
+                "{what}: concave target without a concave stage"
+            );
+            (&r.attempts, &r.outcome)
+        }
+    };
     let attempts = g["attempts"].as_array().expect("attempts");
-    assert_eq!(r.attempts.len(), attempts.len(), "{what} attempts");
-    for (a, e) in r.attempts.iter().zip(attempts) {
+    assert_eq!(hull_attempts.len(), attempts.len(), "{what} attempts");
+    for (a, e) in hull_attempts.iter().zip(attempts) {
         let w = format!("{what} attempt n={}", a.fingers);
         assert_eq!(Some(a.fingers as u64), e["fingers"].as_u64(), "{w}");
         same_opt(a.global_max, &e["global_max"], &format!("{w} gmax"));
@@ -198,7 +214,7 @@ fn compare(r: &PlanReport, g: &Value, what: &str) {
         );
         assert_eq!(Some(a.accepted), e["accepted"].as_bool(), "{w} accepted");
     }
-    match &r.outcome {
+    match hull_outcome {
         PlanOutcome::Caged(p) => {
             let e = &g["result"];
             assert!(!e.is_null(), "{what}: caged now, no cage in the baseline");

@@ -1,0 +1,125 @@
+//! The README's concave table: plans every concave outline given (files or folders; default
+//! the repository's concave assets) with the default parameters and prints, per shape and in
+//! sum, whether every finger touches the object, whether the plan is certified caged on the
+//! true object, `b_hull`, `d_t`, `d*` and the time.
+//!
+//! `cargo run --release -p caging-planner --example concave_table [PATH …]`
+
+use caging_planner::input::load_shape;
+use caging_planner::plan::{plan, PlanParams};
+use std::path::{Path, PathBuf};
+
+fn files(args: &[String]) -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let roots: Vec<PathBuf> = if args.is_empty() {
+        let shapes = root.join("assets/shapes");
+        ["dejavu_C", "dejavu_L", "fa_mug", "fa_cutlery", "fa_cog", "skimage_horse"]
+            .iter()
+            .map(|n| shapes.join(format!("{n}.json")))
+            .chain([root.join("assets/concave")])
+            .collect()
+    } else {
+        args.iter().map(PathBuf::from).collect()
+    };
+    let mut out = Vec::new();
+    for r in roots {
+        if r.is_dir() {
+            let mut v: Vec<PathBuf> = std::fs::read_dir(&r)
+                .expect("folder")
+                .map(|e| e.expect("entry").path())
+                .filter(|p| p.extension().is_some_and(|e| e == "json"))
+                .collect();
+            v.sort();
+            out.extend(v);
+        } else {
+            out.push(r);
+        }
+    }
+    out
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let verbose = std::env::var_os("VERBOSE").is_some();
+    let mut params = PlanParams::default();
+    if let Some(m) = std::env::var("MIN_SOLIDITY").ok().and_then(|s| s.parse().ok()) {
+        params.convexify.min_solidity = m;
+    }
+    if std::env::var_os("NO_MARGINS").is_some() {
+        params.concave.margins = false;
+    }
+    let (mut total, mut on, mut cert) = (0usize, 0usize, 0usize);
+    let (mut dts, mut dss, mut bs, mut ms, mut rel_t, mut rel_s) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let mut worst: f64 = 0.0;
+    for f in files(&args) {
+        let Ok(shape) = load_shape(&f) else { continue };
+        let Ok(r) = plan(&shape, &params) else { continue };
+        let Some(c) = &r.concave else { continue };
+        total += 1;
+        let p = r.plan();
+        let all_on = p.is_some_and(|p| p.fingers.iter().all(|f| f.on_object));
+        on += all_on as usize;
+        cert += c.certified as usize;
+        ms.push(r.timing.total);
+        worst = worst.max(r.timing.total);
+        let dt = c.margins.as_ref().and_then(|m| m.d_t.as_ref()).map(|b| b.caged);
+        let ds = c.margins.as_ref().and_then(|m| m.d_star.as_ref()).map(|b| b.caged);
+        if let (Some(b), Some(dt), Some(ds)) = (c.b_hull, dt, ds) {
+            bs.push(b);
+            dts.push(dt);
+            dss.push(ds);
+            if b > 0.0 {
+                rel_t.push(dt / b);
+                rel_s.push(ds / b);
+            }
+        }
+        if verbose {
+            println!(
+                "{:<28} sol {:.3} pockets {:>2} fingers {} researched {} on {} cert {} b_hull {:.4} d_t {} d* {} {:.1} ms (re-search {:.1}, margins {:.1}) | {}",
+                f.file_name().unwrap().to_string_lossy(),
+                c.solidity,
+                c.pockets.len(),
+                p.map_or(0, |p| p.fingers.len()),
+                p.map_or(0, |p| p.fingers.iter().filter(|f| f.researched).count()),
+                all_on,
+                c.certified,
+                c.b_hull.unwrap_or(f64::NAN),
+                dt.map_or("-".into(), |d| format!("{d:.4}")),
+                ds.map_or("-".into(), |d| format!("{d:.4}")),
+                r.timing.total,
+                c.millis,
+                c.margins_millis,
+                c.note
+            );
+        }
+    }
+    let pct = |k: usize| 100.0 * k as f64 / total.max(1) as f64;
+    println!("| concave outlines | every finger on the object | certified caged | median b_hull | median d_t | median d* | median d_t/b_hull | median d*/b_hull | median time | worst time |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| {total} | {:.0} % | {:.0} % | {:.4} | {:.4} | {:.4} | {:.2} | {:.2} | {:.1} ms | {:.1} ms |",
+        pct(on),
+        pct(cert),
+        median(bs),
+        median(dts),
+        median(dss),
+        median(rel_t),
+        median(rel_s),
+        median(ms),
+        worst
+    );
+}

@@ -1,0 +1,359 @@
+//! The pocket re-search (DESIGN §4, 4; the paper's Fig. 6).
+//!
+//! 1. A hull finger whose contact lies farther than the on-object tolerance from the true
+//!    outline touches air; it belongs to the pocket whose bridge is nearest to its contact.
+//! 2. Each pocket offers candidates along its stretch of boundary at the candidate step, with
+//!    the true normals (exact polygons: the edge's normal, a vertex's bisector; traced outlines:
+//!    cloud points with their K-curvature normals).
+//! 3. Every combination (one candidate per air finger, fingers sharing a pocket keep their CCW
+//!    order along it) is scored by its scatter; those whose normals positively span the plane
+//!    (closure, §2) are verified in order of increasing scatter (ties by candidate indices) —
+//!    first translationally (one slice, cheap), then in SE(2) — and the first one certified
+//!    caged on the true object is the result. Fingers on the object keep their pivots.
+
+use super::pockets::{distance_to_ring, distance_to_segment, Pocket};
+use super::ConcaveParams;
+use crate::boundary::{BoundaryCloud, NormalEstimate};
+use crate::kernel::{edge_normal, Vec2};
+use crate::margin::{closure, scatter, ScatterKind};
+use crate::verify::{Pose, Verdict, Verifier};
+
+/// A finger of the hull plan, as Algorithm 1 chose it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HullFinger {
+    /// Pivot index.
+    pub pivot: usize,
+    /// Contact on the hull.
+    pub contact: Vec2,
+    /// Hull normal.
+    pub normal: Vec2,
+    /// Finger centre.
+    pub position: Vec2,
+}
+
+/// A candidate contact on a pocket's boundary.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// Contact on the true outline.
+    pub contact: Vec2,
+    /// True outward normal there.
+    pub normal: Vec2,
+    /// Finger centre (`contact + r · normal`).
+    pub position: Vec2,
+}
+
+/// One finger after the re-search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResearchedFinger {
+    /// The hull finger's pivot index.
+    pub pivot: usize,
+    /// Contact (on the true outline when `on_object`).
+    pub contact: Vec2,
+    /// Outward normal (the true one for a re-searched finger).
+    pub normal: Vec2,
+    /// Finger centre.
+    pub position: Vec2,
+    /// Where the hull plan put it.
+    pub started_at: Vec2,
+    /// Whether it moved into a pocket.
+    pub researched: bool,
+    /// Whether its contact lies on the true outline (within the on-object tolerance).
+    pub on_object: bool,
+    /// The pocket its hull contact bridged, if any.
+    pub pocket: Option<usize>,
+}
+
+/// What the re-search of one hull plan found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Research {
+    /// The fingers, CCW: the certified set, or the hull fingers when none was certified.
+    pub fingers: Vec<ResearchedFinger>,
+    /// Scatter of `fingers`.
+    pub scatter: f64,
+    /// Whether `fingers` are certified caged on the true object (SE(2) verifier).
+    pub certified: bool,
+    /// Indices (into `fingers`) of the hull fingers that touch air.
+    pub air: Vec<usize>,
+    /// Combinations enumerated.
+    pub combinations: usize,
+    /// Of those, in equilibrium (normals positively span the plane).
+    pub in_equilibrium: usize,
+    /// Verifier calls made (translational and SE(2)).
+    pub verifications: usize,
+    /// Why nothing was certified (absent when certified).
+    pub note: Option<String>,
+}
+
+/// What the re-search needs of one plan.
+pub struct Context<'a, 'v> {
+    /// The true boundary with its normals.
+    pub cloud: &'a BoundaryCloud,
+    /// The pockets.
+    pub pockets: &'a [Pocket],
+    /// Candidates of each pocket.
+    pub candidates: &'a [Vec<Candidate>],
+    /// The verifier on the true object, without refinement.
+    pub verifier: &'a mut Verifier<'v>,
+    /// The verifier on the true object, with refinement (second pass).
+    pub refining: &'a mut Verifier<'v>,
+    /// Distance within which a contact counts as on the outline.
+    pub tolerance: f64,
+    /// Scatter to minimise.
+    pub scatter: ScatterKind,
+}
+
+/// The candidates along `pocket` at arc-length `step` from its start (its end included), for
+/// fingers of radius `r`.
+pub fn pocket_candidates(
+    pocket: &Pocket,
+    estimate: NormalEstimate,
+    step: f64,
+    r: f64,
+) -> Vec<Candidate> {
+    let pts = &pocket.boundary;
+    let make = |contact: Vec2, normal: Vec2| Candidate {
+        contact,
+        normal,
+        position: contact + normal * r,
+    };
+    let mut out = Vec::new();
+    if pts.len() < 2 || !(step > 0.0) {
+        return out;
+    }
+    let exact = matches!(estimate, NormalEstimate::Exact);
+    let mut next = 0.0; // arc length of the next sample
+    let mut walked = 0.0;
+    for i in 0..pts.len() - 1 {
+        let (a, b) = (pts[i], pts[i + 1]);
+        let len = (b - a).norm();
+        if len <= 0.0 {
+            continue;
+        }
+        if exact {
+            while next <= walked + len {
+                let t = (next - walked) / len;
+                if t <= 0.0 {
+                    out.push(make(a, pocket.normals[i]));
+                } else if t >= 1.0 {
+                    break;
+                } else {
+                    out.push(make(a + (b - a) * t, edge_normal(a, b)));
+                }
+                next += step;
+            }
+        } else if walked >= next {
+            out.push(make(a, pocket.normals[i]));
+            next = walked + step;
+        }
+        walked += len;
+    }
+    let last = pts.len() - 1;
+    let end = make(pts[last], pocket.normals[last]);
+    if out.last().is_none_or(|c| c.contact != end.contact) {
+        out.push(end);
+    }
+    out
+}
+
+/// Re-searches the hull plan `hull` (fingers CCW) on the pockets and certifies on the true
+/// object at the planned pose.
+pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &ConcaveParams) -> Research {
+    let ring = &ctx.cloud.points;
+    let mut fingers: Vec<ResearchedFinger> = hull
+        .iter()
+        .map(|f| {
+            let on = distance_to_ring(ring, f.contact) <= ctx.tolerance;
+            let pocket = if on {
+                None
+            } else {
+                (0..ctx.pockets.len()).min_by(|&a, &b| {
+                    let d = |k: usize| {
+                        let [p, q] = ctx.pockets[k].bridge;
+                        distance_to_segment(f.contact, p, q)
+                    };
+                    d(a).total_cmp(&d(b))
+                })
+            };
+            ResearchedFinger {
+                pivot: f.pivot,
+                contact: f.contact,
+                normal: f.normal,
+                position: f.position,
+                started_at: f.position,
+                researched: false,
+                on_object: on,
+                pocket,
+            }
+        })
+        .collect();
+    let air: Vec<usize> = (0..fingers.len()).filter(|&k| !fingers[k].on_object).collect();
+    // Air fingers that can move (their pocket has candidates), sorted so that fingers sharing a
+    // pocket follow its stretch (by where their contact projects on the bridge).
+    let mut movable: Vec<usize> = air
+        .iter()
+        .copied()
+        .filter(|&k| fingers[k].pocket.is_some_and(|p| !ctx.candidates[p].is_empty()))
+        .collect();
+    let along = |k: usize| {
+        let p = fingers[k].pocket.expect("movable fingers have a pocket");
+        let [a, b] = ctx.pockets[p].bridge;
+        (fingers[k].contact - a).dot(&(b - a))
+    };
+    movable.sort_by(|&x, &y| {
+        fingers[x]
+            .pocket
+            .cmp(&fingers[y].pocket)
+            .then(along(x).total_cmp(&along(y)))
+    });
+    // Thin the candidate lists evenly when the product is too large.
+    let sizes: Vec<usize> = movable
+        .iter()
+        .map(|&k| ctx.candidates[fingers[k].pocket.expect("pocket")].len())
+        .collect();
+    let product: f64 = sizes.iter().map(|&s| s as f64).product();
+    let stride = if movable.is_empty() || product <= params.max_combinations as f64 {
+        1
+    } else {
+        let s = (product / params.max_combinations.max(1) as f64).powf(1.0 / movable.len() as f64);
+        s.ceil().max(1.0) as usize
+    };
+    let lists: Vec<Vec<usize>> = sizes
+        .iter()
+        .map(|&s| (0..s).step_by(stride).collect())
+        .collect();
+    // Enumerate (odometer over the lists), keep the combinations in equilibrium.
+    let mut scored: Vec<(f64, Vec<usize>)> = Vec::new();
+    let mut combinations = 0usize;
+    let mut digits = vec![0usize; movable.len()];
+    let mut positions: Vec<Vec2> = fingers.iter().map(|f| f.position).collect();
+    let mut normals: Vec<Vec2> = fingers.iter().map(|f| f.normal).collect();
+    'enumerate: loop {
+        let choice: Vec<usize> = digits.iter().zip(&lists).map(|(&d, l)| l[d]).collect();
+        let ordered = (1..movable.len()).all(|j| {
+            fingers[movable[j]].pocket != fingers[movable[j - 1]].pocket || choice[j] > choice[j - 1]
+        });
+        if ordered {
+            combinations += 1;
+            for (j, &k) in movable.iter().enumerate() {
+                let c = &ctx.candidates[fingers[k].pocket.expect("pocket")][choice[j]];
+                positions[k] = c.position;
+                normals[k] = c.normal;
+            }
+            if closure(&normals) {
+                scored.push((scatter(&positions, ctx.scatter), choice));
+            }
+        }
+        // Next combination.
+        let mut j = 0;
+        loop {
+            if j == digits.len() {
+                break 'enumerate;
+            }
+            digits[j] += 1;
+            if digits[j] < lists[j].len() {
+                break;
+            }
+            digits[j] = 0;
+            j += 1;
+        }
+    }
+    let in_equilibrium = scored.len();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+    let mut verifications = 0usize;
+    let start = Pose::default();
+    let mut certified: Option<(f64, Vec<usize>)> = None;
+    let mut undecided: Vec<(f64, Vec<usize>)> = Vec::new();
+    let place = |positions: &mut Vec<Vec2>, choice: &[usize]| {
+        for (j, &k) in movable.iter().enumerate() {
+            positions[k] = ctx.candidates[fingers[k].pocket.expect("pocket")][choice[j]].position;
+        }
+    };
+    for (s, choice) in scored {
+        if verifications >= params.max_verifications {
+            break;
+        }
+        place(&mut positions, &choice);
+        verifications += 1;
+        let t = ctx.verifier.translational(&positions, start, None);
+        if !t.is_ok_and(|v| v.verdict.is_caged()) {
+            continue;
+        }
+        verifications += 1;
+        match ctx.verifier.verify(&positions, start, None).map(|v| v.verdict) {
+            Ok(Verdict::Caged) => {
+                certified = Some((s, choice));
+                break;
+            }
+            Ok(Verdict::Undecided { .. }) => undecided.push((s, choice)),
+            _ => {}
+        }
+    }
+    if certified.is_none() {
+        for (s, choice) in undecided.into_iter().take(params.refine_undecided) {
+            place(&mut positions, &choice);
+            verifications += 1;
+            if ctx
+                .refining
+                .verify(&positions, start, None)
+                .is_ok_and(|v| v.verdict.is_caged())
+            {
+                certified = Some((s, choice));
+                break;
+            }
+        }
+    }
+    match certified {
+        Some((s, choice)) => {
+            for (j, &k) in movable.iter().enumerate() {
+                let c = ctx.candidates[fingers[k].pocket.expect("pocket")][choice[j]];
+                let f = &mut fingers[k];
+                f.contact = c.contact;
+                f.normal = c.normal;
+                f.position = c.position;
+                f.researched = true;
+                f.on_object = true;
+            }
+            Research {
+                fingers,
+                scatter: s,
+                certified: true,
+                air,
+                combinations,
+                in_equilibrium,
+                verifications,
+                note: None,
+            }
+        }
+        None => {
+            let pos: Vec<Vec2> = fingers.iter().map(|f| f.position).collect();
+            let touching = if air.is_empty() {
+                "every finger touches the object".to_string()
+            } else {
+                format!(
+                    "finger{} {} touch{} air",
+                    if air.len() == 1 { "" } else { "s" },
+                    air.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", "),
+                    if air.len() == 1 { "es" } else { "" }
+                )
+            };
+            let why = if in_equilibrium == 0 {
+                format!("none of {combinations} re-searched sets is in equilibrium")
+            } else {
+                format!(
+                    "none of the {in_equilibrium} re-searched sets in equilibrium \
+                     ({verifications} verifier calls) is certified caged on the true object"
+                )
+            };
+            Research {
+                scatter: scatter(&pos, ctx.scatter),
+                fingers,
+                certified: false,
+                air,
+                combinations,
+                in_equilibrium,
+                verifications,
+                note: Some(format!("{touching}; {why}")),
+            }
+        }
+    }
+}
