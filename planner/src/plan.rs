@@ -303,6 +303,13 @@ pub fn plan_with_recorder(
                 let t = Instant::now();
                 let pos: Vec<Vec2> = plan.fingers.iter().map(|f| f.position).collect();
                 let nor: Vec<Vec2> = plan.fingers.iter().map(|f| f.normal).collect();
+                // Bisect at the slicing that certified the set (finer when it took refinement).
+                let m = research.slices.max(params.concave.verify.slices);
+                let vp = VerifyParams {
+                    slices: m,
+                    max_slices: m.max(params.concave.verify.max_slices),
+                    ..params.concave.verify.clone()
+                };
                 margins = offset_margins(
                     &setup.object,
                     &pos,
@@ -310,7 +317,7 @@ pub fn plan_with_recorder(
                     params.finger_radius,
                     Pose::default(),
                     Some(plan.margin),
-                    &params.concave.verify,
+                    &vp,
                 )
                 .ok();
                 margins_millis = ms(t);

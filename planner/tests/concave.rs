@@ -114,6 +114,12 @@ fn certified_concave_plans_touch_the_true_outline_span_the_plane_and_are_caged()
     let assets = concave_assets();
     for (name, shape) in &assets {
         let r = plan(shape, &params).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if name == "fa_mug" {
+            // The mug's concavity is its handle's hole, which planning ignores (DESIGN §6.2:
+            // holes ignored); its outer outline is convex to within 2 %.
+            assert!(r.concave.is_none() && r.convexified.solidity > 0.98, "{name}");
+            continue;
+        }
         let c = r.concave.as_ref().unwrap_or_else(|| panic!("{name}: concave stage"));
         assert!(!r.convexified.convex, "{name} is concave");
         if !c.certified {
@@ -200,7 +206,7 @@ fn a_plan_whose_research_fails_says_so_and_tries_more_fingers() {
     let a3 = &r.attempts[0];
     assert!(a3.chosen.is_some() && !a3.accepted, "the hull has a 3-finger plan, refused");
     let note = a3.note.as_deref().expect("the refused attempt says why");
-    assert!(note.contains("touches air") && note.contains("certified"), "{note}");
+    assert!(note.contains("certified caged on the true object"), "{note}");
     assert!(r.attempts[1].accepted && c.certified, "{}", c.note);
     let (pos, _, _) = fingers(&r);
     assert_eq!(pos.len(), 4);
@@ -235,7 +241,7 @@ fn a_plan_whose_research_fails_says_so_and_tries_more_fingers() {
 
 #[test]
 fn without_research_a_concave_target_gets_its_hull_plan_bit_for_bit() {
-    let shape = load_shape(&root().join("assets/shapes/fa_mug.json")).unwrap();
+    let shape = load_shape(&root().join("assets/concave/hammer-2.json")).unwrap();
     let on = plan(&shape, &PlanParams::default()).unwrap();
     let off = plan(
         &shape,

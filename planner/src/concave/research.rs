@@ -80,6 +80,8 @@ pub struct Research {
     pub in_equilibrium: usize,
     /// Verifier calls made (translational and SE(2)).
     pub verifications: usize,
+    /// Orientation slices `M` of the certifying verdict (0 when not certified).
+    pub slices: usize,
     /// Why nothing was certified (absent when certified).
     pub note: Option<String>,
 }
@@ -262,6 +264,7 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
     let mut verifications = 0usize;
     let start = Pose::default();
     let mut certified: Option<(f64, Vec<usize>)> = None;
+    let mut slices = 0;
     let mut undecided: Vec<(f64, Vec<usize>)> = Vec::new();
     let place = |positions: &mut Vec<Vec2>, choice: &[usize]| {
         for (j, &k) in movable.iter().enumerate() {
@@ -279,12 +282,15 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
             continue;
         }
         verifications += 1;
-        match ctx.verifier.verify(&positions, start, None).map(|v| v.verdict) {
-            Ok(Verdict::Caged) => {
+        match ctx.verifier.verify(&positions, start, None) {
+            Ok(v) if v.verdict.is_caged() => {
                 certified = Some((s, choice));
+                slices = v.slices;
                 break;
             }
-            Ok(Verdict::Undecided { .. }) => undecided.push((s, choice)),
+            Ok(v) if matches!(v.verdict, Verdict::Undecided { .. }) => {
+                undecided.push((s, choice))
+            }
             _ => {}
         }
     }
@@ -292,13 +298,12 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
         for (s, choice) in undecided.into_iter().take(params.refine_undecided) {
             place(&mut positions, &choice);
             verifications += 1;
-            if ctx
-                .refining
-                .verify(&positions, start, None)
-                .is_ok_and(|v| v.verdict.is_caged())
-            {
-                certified = Some((s, choice));
-                break;
+            if let Ok(v) = ctx.refining.verify(&positions, start, None) {
+                if v.verdict.is_caged() {
+                    certified = Some((s, choice));
+                    slices = v.slices;
+                    break;
+                }
             }
         }
     }
@@ -321,6 +326,7 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
                 combinations,
                 in_equilibrium,
                 verifications,
+                slices,
                 note: None,
             }
         }
@@ -352,6 +358,7 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
                 combinations,
                 in_equilibrium,
                 verifications,
+                slices: 0,
                 note: Some(format!("{touching}; {why}")),
             }
         }
