@@ -7,6 +7,7 @@
 
 use caging_planner::input::load_shape;
 use caging_planner::plan::{plan, PlanParams};
+use caging_planner::replay::experiment::{table2_on, Table2Params, TABLE2_OMEGAS};
 use std::path::{Path, PathBuf};
 
 fn files(args: &[String]) -> Vec<PathBuf> {
@@ -65,6 +66,8 @@ fn main() {
     let (mut dts, mut dss, mut bs, mut ms, mut rel_t, mut rel_s) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut worst: f64 = 0.0;
+    let table2_trials: Option<usize> = std::env::var("TABLE2").ok().and_then(|s| s.parse().ok());
+    let mut table2_rows = Vec::new();
     for f in files(&args) {
         let Ok(shape) = load_shape(&f) else { continue };
         let Ok(r) = plan(&shape, &params) else { continue };
@@ -85,6 +88,28 @@ fn main() {
             if b > 0.0 {
                 rel_t.push(dt / b);
                 rel_s.push(ds / b);
+            }
+        }
+        if let (Some(trials), true) = (table2_trials, c.certified) {
+            // Table 2 on the true outline, the replay scaled to the object (its defaults are
+            // for 0.1 m targets).
+            let outer = shape.outer_polygon(96);
+            let (mut lo, mut hi) = (outer[0], outer[0]);
+            for q in &outer {
+                lo = lo.inf(q);
+                hi = hi.sup(q);
+            }
+            let k = (hi - lo).max() / 0.1;
+            let d = Table2Params::default();
+            let t2 = Table2Params {
+                trials,
+                replay: d.replay.scaled(k),
+                plan: params.clone(),
+                threads: 1,
+                ..d
+            };
+            if let Ok(rows) = table2_on(std::slice::from_ref(&shape), &t2) {
+                table2_rows.extend(rows);
             }
         }
         if verbose {
@@ -122,4 +147,18 @@ fn main() {
         median(ms),
         worst
     );
+    if !table2_rows.is_empty() {
+        println!();
+        let head: Vec<String> = TABLE2_OMEGAS.iter().map(|w| format!("ω = 1/{:.0}", 1.0 / w)).collect();
+        println!("| target | fingers | margin (d_t) | {} |", head.join(" | "));
+        println!("|---|---|---|{}", "---|".repeat(head.len()));
+        for r in &table2_rows {
+            let cells: Vec<String> = r
+                .cells
+                .iter()
+                .map(|c| format!("{}/{}", c.tally.successes(), c.tally.trials))
+                .collect();
+            println!("| {} | {} | {:.4} | {} |", r.target, r.fingers, r.margin, cells.join(" | "));
+        }
+    }
 }

@@ -361,9 +361,20 @@ pub struct ReplaySetup {
 }
 
 impl ReplaySetup {
-    /// The setup of a plan report (the shape it was planned on is taken as the truth).
+    /// The setup of a plan report (the shape it was planned on is taken as the truth). A
+    /// concave plan replays its re-searched fingers on the true outline, and its margin is the
+    /// true object's translational offset margin `d_t` when it was certified (the hull's
+    /// `b_hull` otherwise).
     pub fn from_report(report: &PlanReport) -> Result<Self, ReplayError> {
         let plan = report.plan().ok_or(ReplayError::NoPlan)?;
+        let margin = report
+            .concave
+            .as_ref()
+            .and_then(|c| c.margins.as_ref())
+            .and_then(|m| m.d_t.as_ref())
+            .map(|b| b.caged)
+            .filter(|&d| d > 0.0)
+            .unwrap_or(plan.margin);
         Ok(Self {
             shape: report.shape.clone(),
             fingers: plan
@@ -374,7 +385,7 @@ impl ReplaySetup {
                     normal: f.normal,
                 })
                 .collect(),
-            margin: plan.margin,
+            margin,
         })
     }
 }

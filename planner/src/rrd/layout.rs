@@ -44,6 +44,12 @@ pub const SIM_OBJECT: &str = "sim/object";
 pub const SIM_FINGERS: &str = "sim/fingers";
 /// TextLog at the end of the replay (`stage` = replay, `sim_time` = last frame).
 pub const SIM_VERDICT: &str = "sim/verdict";
+/// LineStrips2D, `stage` = plan: each pocket of a concave target, its stretch of boundary closed
+/// by its bridge (label: its depth).
+pub const CONCAVE_POCKETS: &str = "concave/pockets";
+/// Points2D, `stage` = plan: the fingers the concave re-search moved into a pocket (label: the
+/// finger index), in their own colour.
+pub const CONCAVE_RESEARCHED: &str = "concave/researched";
 /// TextLog on `stage`: one line per stage (what it produced), and one per attempt of Algorithm 1.
 pub const PIPELINE_LOG: &str = "pipeline/log";
 

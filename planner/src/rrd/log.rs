@@ -32,7 +32,7 @@ const BOUNDARY_UI_RADIUS: f32 = 1.5;
 
 /// Where on the timelines a row goes.
 #[derive(Clone, Copy)]
-enum When {
+pub(crate) enum When {
     Static,
     Stage(Stage),
     Sim(f64),
@@ -136,7 +136,7 @@ impl Logger {
         self.stream.take();
     }
 
-    fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
+    pub(crate) fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
         self.send_generations();
         let Some(s) = &self.stream else { return };
         let result = match when {

@@ -15,6 +15,7 @@
 //! default blueprint is left out under `RERUN=off` (Rerun 0.36.3 cannot build one then).
 
 pub mod blueprint;
+mod concave;
 pub mod layout;
 mod log;
 pub mod palette;
@@ -244,6 +245,9 @@ impl Recorder for RrdRecorder {
         match report.geometry() {
             Some(g) => self.logger.plan(&g, &summary),
             None => self.logger.no_cage(&summary),
+        }
+        if let Some(c) = &report.concave {
+            self.logger.concave(report, c);
         }
     }
     fn replay_frame(&mut self, frame: &ReplayFrame) {

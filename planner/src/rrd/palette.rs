@@ -52,3 +52,8 @@ mod tests {
         }
     }
 }
+
+/// The pockets of a concave target (`concave/pockets`): translucent cyan.
+pub const POCKET_COLOR: [u8; 4] = [0, 200, 220, 200];
+/// Fingers re-searched into a pocket (`concave/researched`): magenta.
+pub const RESEARCHED_COLOR: [u8; 4] = [255, 0, 200, 255];

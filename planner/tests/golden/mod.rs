@@ -283,6 +283,9 @@ fn plans_are_bit_identical_to_the_stored_baseline_on_every_asset() {
         );
         for (name, shape) in &shapes {
             let mut params = params.clone();
+            // The baseline holds the hull stage only; the true object's offset margins of a
+            // concave plan are not part of it (and are the slow part).
+            params.concave.margins = false;
             if set == "radius" {
                 params.finger_radius = two_percent(shape);
             }
