@@ -339,9 +339,15 @@ pub fn paint(
         .as_ref()
         .and_then(|r| r.as_ref().ok())
         .filter(|_| stage == ViewStage::Replay);
+    if let Some(c) = r.concave.as_ref().filter(|_| on(layers.hull, ViewStage::Hull)) {
+        super::concave::paint_pockets(painter, t, c);
+    }
     match replay.and_then(|run| run.frame_at(session.replay_time)) {
         Some(frame) => paint_replay_frame(painter, t, frame),
-        None if stage >= ViewStage::Plan => paint_fingers(painter, t, session, layers),
+        None if stage >= ViewStage::Plan => {
+            paint_fingers(painter, t, session, layers);
+            super::concave::paint_researched(painter, t, r);
+        }
         None => {}
     }
 }

@@ -81,7 +81,7 @@ pub fn inspector(
                 if c.convex {
                     "convex"
                 } else {
-                    "concave (planned on its hull)"
+                    "concave (planned on its hull, re-searched on its pockets)"
                 },
                 c.solidity,
                 c.simplified.len(),
@@ -314,6 +314,17 @@ fn plan_summary(ui: &mut Ui, session: &Session) {
                 p.global_max
             ));
             ui.label(format!("solver {}", r.solver.name()));
+            if let Some(text) = super::concave::summary(r) {
+                let certified = r.concave.as_ref().is_some_and(|c| c.certified);
+                ui.colored_label(
+                    if certified {
+                        super::concave::RESEARCHED
+                    } else {
+                        palette::LIMITING
+                    },
+                    text,
+                );
+            }
             timing(ui, session, r.timing.total);
         }
         PlanOutcome::NoCage { reason, .. } => {

@@ -22,6 +22,7 @@
 
 pub mod app;
 pub mod canvas;
+pub mod concave;
 pub mod export;
 pub mod file_dialog;
 pub mod inspector;
