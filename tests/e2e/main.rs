@@ -6,6 +6,8 @@
 
 /// The writes are atomic: bad input leaves nothing, a file is complete under its name.
 mod atomic;
+/// Concave recordings: pockets and re-searched fingers.
+mod concave;
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
 /// The `caging.plan/1` JSON contract, margins recomputed from it.
