@@ -4,6 +4,8 @@
 
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
+/// `caging verify` and `caging plan --verify` (issue 9).
+mod verify_cli;
 
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, Output, TempDir};

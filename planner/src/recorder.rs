@@ -18,6 +18,7 @@ use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
+use crate::verify::{OffsetMargins, Pose, TrueObject, Verification};
 
 /// Pipeline stages, in the order the pipeline runs them; the `stage` timeline of the
 /// recordings counts them, and the viewer steps through the same names.
@@ -92,6 +93,23 @@ pub struct ReplayFrame {
     pub finger_radius: f64,
 }
 
+/// One certified verification (DESIGN §6.2): what the `verify/*` entities draw.
+#[derive(Clone, Copy, Debug)]
+pub struct VerifyEvent<'a> {
+    /// The true object.
+    pub object: &'a TrueObject,
+    /// Finger centres verified.
+    pub fingers: &'a [Vec2],
+    /// Finger radius.
+    pub finger_radius: f64,
+    /// Start pose.
+    pub start: Pose,
+    /// The verdict and its resolution.
+    pub verification: &'a Verification,
+    /// The offset margins, when computed.
+    pub margins: Option<&'a OffsetMargins>,
+}
+
 /// Receives what each stage produced (and, through its supertraits, every GA generation,
 /// every attempt of Algorithm 1, and whether to cancel).
 pub trait Recorder: AttemptObserver {
@@ -111,6 +129,8 @@ pub trait Recorder: AttemptObserver {
     fn replay_frame(&mut self, _frame: &ReplayFrame) {}
     /// The replay's verdict.
     fn replay_verdict(&mut self, _verdict: &str) {}
+    /// A certified verification of the cage.
+    fn verification(&mut self, _event: &VerifyEvent<'_>) {}
 }
 
 impl Recorder for () {}
@@ -164,5 +184,9 @@ impl Recorder for Tee<'_> {
     fn replay_verdict(&mut self, v: &str) {
         self.0.replay_verdict(v);
         self.1.replay_verdict(v);
+    }
+    fn verification(&mut self, e: &VerifyEvent<'_>) {
+        self.0.verification(e);
+        self.1.verification(e);
     }
 }

@@ -1,6 +1,6 @@
 //! Command-line interface (DESIGN §9). One binary, `caging`:
 //! - no arguments: the viewer on the built-in default shape;
-//! - `plan`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`: headless.
+//! - `plan`, `verify`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`: headless.
 //!
 //! Exit codes: 0 success (a plan), 3 no cage, 2 bad input or parameters, 1 anything else.
 //! Errors go to stderr as one line naming the file and the problem; no partial output file is
@@ -11,6 +11,7 @@ mod common;
 mod export;
 mod plan;
 mod replay;
+mod verify;
 mod view;
 
 pub use common::{load_shape_arg, PlanFlags};
@@ -85,6 +86,8 @@ enum Command {
     Resolution(replay::ResolutionArgs),
     /// Regenerate the sample recordings of `recordings/` from `assets/`.
     ExportSamples(export::ExportArgs),
+    /// Certify a cage in SE(2) (translations and rotations): verdict, escape path, d_t, d*, ω*.
+    Verify(verify::VerifyArgs),
     /// Open the viewer, or render one frame to a PNG with `--screenshot`.
     View(view::ViewArgs),
 }
@@ -118,6 +121,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         Some(Command::Table2(a)) => replay::run_table2(a, out, err),
         Some(Command::Resolution(a)) => replay::run_resolution(a, out, err),
         Some(Command::ExportSamples(a)) => export::run(a, out, err),
+        Some(Command::Verify(a)) => verify::run(a, out),
         Some(Command::View(a)) => view::run(a, out),
     };
     match result {

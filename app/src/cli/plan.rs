@@ -22,21 +22,35 @@ pub struct PlanArgs {
     /// Write a Rerun recording of every stage.
     #[arg(long, value_name = "FILE.rrd")]
     pub save: Option<PathBuf>,
+    /// Also certify the plan in SE(2) (DESIGN §6.2): adds the `verify` object and a table line.
+    #[arg(long)]
+    pub verify: bool,
 }
 
 /// Runs `caging plan`.
 pub fn run(args: PlanArgs, out: &mut dyn Write) -> CliResult {
     let shape = load_shape_arg(&args.shape)?;
     let params = args.flags.to_params()?;
-    let report = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
-        plan_with_recorder(&shape, &params, rec)
-            .map_err(|e| plan_error(&args.shape, &e))
+    let (report, verified) = with_recorder(args.save.as_ref(), "caging_plan", |rec| {
+        let report =
+            plan_with_recorder(&shape, &params, rec).map_err(|e| plan_error(&args.shape, &e))?;
+        let verified = if args.verify {
+            super::verify::verify_plan_json(&args.shape, &report, rec)?
+        } else {
+            None
+        };
+        Ok((report, verified))
     })?;
     if args.json {
-        let text = serde_json::to_string_pretty(&plan_json(&report)).map_err(CliError::failure)?;
+        let mut json = plan_json(&report);
+        json.verify = verified;
+        let text = serde_json::to_string_pretty(&json).map_err(CliError::failure)?;
         writeln!(out, "{text}")?;
     } else {
         write!(out, "{}", plan_table(&report))?;
+        if let Some(v) = &verified {
+            writeln!(out, "{}", v.summary_line())?;
+        }
     }
     Ok(if report.plan().is_some() {
         EXIT_OK

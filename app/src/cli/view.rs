@@ -80,6 +80,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
             flags: default_flags(),
             json: false,
             save: None,
+            verify: false,
         };
         return super::plan::run(args, out);
     }

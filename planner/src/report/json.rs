@@ -52,6 +52,9 @@ pub struct PlanJson {
     pub no_cage: Option<NoCageJson>,
     /// Stage timings in milliseconds.
     pub timing_ms: TimingJson,
+    /// The certified SE(2) verification (`caging plan --verify`), absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verify: Option<super::verify::VerifyJson>,
 }
 
 /// `shape`.
@@ -311,5 +314,6 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
             cspace: t.cspace,
             search: t.search,
         },
+        verify: None,
     }
 }

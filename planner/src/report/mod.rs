@@ -4,6 +4,8 @@
 
 pub mod json;
 mod text;
+pub mod verify;
 
 pub use json::{plan_json, PlanJson, PLAN_SCHEMA};
 pub use text::{plan_table, summary_markdown};
+pub use verify::{radial_normals, verify_plan, verify_report, VerifyInput, VerifyJson, VerifyReport};

@@ -5,6 +5,8 @@
 pub const STAGE: &str = "stage";
 /// Sequence timeline: the GA generation over the whole search (all attempts and phases).
 pub const GENERATION: &str = "generation";
+/// Sequence timeline: the verifier's slice index `k` (`θ_k = θ_0 + 2πk/M`).
+pub const THETA: &str = "theta";
 /// Duration timeline: simulated time of the physics replay, in seconds.
 pub const SIM_TIME: &str = "sim_time";
 
@@ -44,6 +46,16 @@ pub const SIM_OBJECT: &str = "sim/object";
 pub const SIM_FINGERS: &str = "sim/fingers";
 /// TextLog at the end of the replay (`stage` = replay, `sim_time` = last frame).
 pub const SIM_VERDICT: &str = "sim/verdict";
+/// LineStrips2D on `theta`: the obstacles `O_i(θ_k)` of the fingers (drawn at the reference
+/// point: strip positions are `c + t` for the blocked translations `t`), one colour per finger.
+pub const VERIFY_OBSTACLES: &str = "verify/obstacles";
+/// LineStrips2D on `theta`: the start's free cell in slice `k` (empty when the start
+/// translation is in the unbounded outside cell or in an obstacle).
+pub const VERIFY_FREE_CELL: &str = "verify/free_cell";
+/// LineStrips2D, `stage` = verify: the reference point's track along the escape path.
+pub const VERIFY_PATH: &str = "verify/path";
+/// TextLog, `stage` = verify: the certified verdict with `M`, `δ`, `d_t`, `d*`, `ω*`.
+pub const VERIFY_VERDICT: &str = "verify/verdict";
 /// TextLog on `stage`: one line per stage (what it produced), and one per attempt of Algorithm 1.
 pub const PIPELINE_LOG: &str = "pipeline/log";
 

@@ -32,8 +32,10 @@ const BOUNDARY_UI_RADIUS: f32 = 1.5;
 
 /// Where on the timelines a row goes.
 #[derive(Clone, Copy)]
-enum When {
+pub(crate) enum When {
     Static,
+    /// Slice index `k` on the `theta` timeline.
+    Theta(i64),
     Stage(Stage),
     Sim(f64),
     StageSim(Stage, f64),
@@ -136,7 +138,7 @@ impl Logger {
         self.stream.take();
     }
 
-    fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
+    pub(crate) fn emit(&mut self, entity: &str, when: When, arch: &dyn AsComponents) {
         self.send_generations();
         let Some(s) = &self.stream else { return };
         let result = match when {
@@ -144,6 +146,11 @@ impl Logger {
             When::Stage(stage) => {
                 s.reset_time();
                 s.set_time_sequence(L::STAGE, stage.index());
+                s.log(entity, arch)
+            }
+            When::Theta(k) => {
+                s.reset_time();
+                s.set_time_sequence(L::THETA, k);
                 s.log(entity, arch)
             }
             When::Sim(t) | When::StageSim(_, t) => {
@@ -165,7 +172,7 @@ impl Logger {
         }
     }
 
-    fn text(&mut self, stage: Stage, level: &str, text: String) {
+    pub(crate) fn text(&mut self, stage: Stage, level: &str, text: String) {
         self.emit(
             L::PIPELINE_LOG,
             When::Stage(stage),

@@ -19,6 +19,7 @@ pub mod layout;
 mod log;
 pub mod palette;
 mod sink;
+mod verify;
 
 pub use palette::finger_color;
 
@@ -29,7 +30,7 @@ use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
-use crate::recorder::{Recorder, ReplayFrame};
+use crate::recorder::{Recorder, ReplayFrame, VerifyEvent};
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
 use rerun::{RecordingStream, RecordingStreamBuilder};
@@ -251,5 +252,8 @@ impl Recorder for RrdRecorder {
     }
     fn replay_verdict(&mut self, verdict: &str) {
         self.logger.replay_verdict(verdict);
+    }
+    fn verification(&mut self, event: &VerifyEvent<'_>) {
+        self.logger.verification(event);
     }
 }

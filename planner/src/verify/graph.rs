@@ -336,11 +336,25 @@ fn attempt(
         .offsets
         .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
     let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
-    let lower = low.search(setup.start, &setup.grid, cancel)?;
+    let (lower, nudged) = lower_search(v, &mut low, setup, start, delta, cancel)?;
     let verdict = match lower {
         Outcome::Reached { nodes, goal } => {
             stats.lower_cells += nodes.len();
-            let path = path::escape_path(&mut low, &nodes, goal, start, setup, cancel)?;
+            let path = match nudged {
+                None => path::escape_path(&mut low, &nodes, goal, start, setup, cancel)?,
+                Some(p) => {
+                    let from = Setup {
+                        grid: setup.grid.clone(),
+                        rel: setup.rel.clone(),
+                        corners: setup.corners,
+                        start: setup.grid.to_space(p.t()),
+                        eps: setup.eps,
+                    };
+                    let mut path = vec![start];
+                    path.extend(path::escape_path(&mut low, &nodes, goal, p, &from, cancel)?);
+                    path
+                }
+            };
             let step = if delta > 0.0 { delta } else { tol } * v.params.path_check_step;
             path::check_path(v.object, &setup_fingers(v, setup), r, &path, step, rho)?;
             Verdict::Escapes { path }
@@ -405,8 +419,12 @@ pub(crate) fn certify(
     };
     let q = v.offsets.get(v.object, s, side, tol, sigma);
     let mut g = Graph::new(side, m, start.theta, q, setup.rel.clone());
+    let outcome = match claim {
+        Claim::Caged => g.search(setup.start, &setup.grid, None)?,
+        Claim::Escapes => lower_search(v, &mut g, &setup, start, delta, None)?.0,
+    };
     Ok(matches!(
-        (claim, g.search(setup.start, &setup.grid, None)?),
+        (claim, outcome),
         (Claim::Caged, Outcome::Exhausted { .. }) | (Claim::Escapes, Outcome::Reached { .. })
     ))
 }
@@ -415,4 +433,60 @@ pub(crate) fn certify(
 fn setup_fingers(v: &Verifier<'_>, setup: &Setup) -> Vec<Vec2> {
     let c = v.object.reference_point();
     setup.rel.iter().map(|p| p + c).collect()
+}
+
+/// Directions tried per distance when the start lies inside a lower obstacle.
+const NUDGE_DIRECTIONS: usize = 32;
+/// Distances tried, in units of the lower graph's growth `δ + ε` (at least the arc tolerance).
+const NUDGE_STEPS: [f64; 5] = [1.5, 3.0, 6.0, 12.0, 24.0];
+
+/// The lower graph's search from the start or, when the start lies inside a lower obstacle
+/// (within `δ` of a finger, e.g. at contact), from a pose nearby reached by one short
+/// translation checked free with parry (the returned pose; the path then starts with that
+/// translation). Candidates: `NUDGE_DIRECTIONS` directions at each of `NUDGE_STEPS`, nearest
+/// first; each slice-0 cell is searched once, and the first that reaches outside wins.
+fn lower_search(
+    v: &Verifier<'_>,
+    low: &mut Graph,
+    setup: &Setup,
+    start: Pose,
+    delta: f64,
+    cancel: Option<&AtomicBool>,
+) -> Result<(Outcome, Option<Pose>), VerifyError> {
+    let out = low.search(setup.start, &setup.grid, cancel)?;
+    if !matches!(out, Outcome::NoStart) {
+        return Ok((out, None));
+    }
+    let rho = v.rho();
+    let tol = v.params.arc_tolerance * rho;
+    let step = if delta > 0.0 { delta } else { tol } * v.params.path_check_step;
+    let fingers = setup_fingers(v, setup);
+    let base = (delta + setup.eps).max(tol);
+    let mut tried = std::collections::HashSet::new();
+    let mut last = Outcome::NoStart;
+    for s in NUDGE_STEPS {
+        for j in 0..NUDGE_DIRECTIONS {
+            let a = TAU * j as f64 / NUDGE_DIRECTIONS as f64;
+            let t = start.t() + Vec2::new(a.cos(), a.sin()) * (s * base);
+            let p = Pose::new(t.x, t.y, start.theta);
+            let g = setup.grid.to_space(t);
+            let loc = low.slice(0, &setup.grid, cancel)?.locate(g);
+            let key = match loc {
+                Location::Obstacle => continue,
+                Location::Outside => usize::MAX,
+                Location::Cell(i) => i,
+            };
+            if tried.contains(&key)
+                || path::check_path(v.object, &fingers, v.radius, &[start, p], step, rho).is_err()
+            {
+                continue;
+            }
+            tried.insert(key);
+            match low.search(g, &setup.grid, cancel)? {
+                reached @ Outcome::Reached { .. } => return Ok((reached, Some(p))),
+                other => last = other,
+            }
+        }
+    }
+    Ok((last, None))
 }
