@@ -573,3 +573,28 @@ fn slice_view_shows_the_obstacles_and_the_start_cell() {
     assert!(cell[0].iter().all(|q| q.norm() < 0.05));
     assert!(!view.start_outside);
 }
+
+/// A start at contact: the square of side L between two fingers of radius r touching its left
+/// and right edges (centres at `±(L/2 + r)`) can slide straight up, so it escapes, in SE(2) and
+/// in translation. The start lies inside the lower graph's obstacles (they are grown by `δ`),
+/// so the certificate must begin with a short translation away from the fingers, checked free.
+/// The same square with four fingers touching its edges is caged (no translation or turn is
+/// free at all).
+#[test]
+fn an_escape_is_certified_from_a_start_at_contact() {
+    let (l, r) = (0.1, 0.01);
+    let obj = TrueObject::new(&square(l));
+    let (f4, _) = square_fingers(l, r, 0.0);
+    let two = vec![f4[0], f4[2]];
+    let p = VerifyParams::default();
+    for out in [
+        verify::verify(&obj, &two, r, Pose::default(), &p).unwrap(),
+        verify::translational(&obj, &two, r, Pose::default(), &p).unwrap(),
+    ] {
+        let path = path_of(&out);
+        ends_clear(&obj, &two, r, path);
+        assert!(recheck(&obj, &two, r, path, out.delta.max(1e-4) / 10.0) > -1e-9);
+    }
+    let out = verify::verify(&obj, &f4, r, Pose::default(), &p).unwrap();
+    assert!(out.verdict.is_caged(), "{:?}", out.verdict);
+}

@@ -321,8 +321,81 @@ fn omega_label(w: f64) -> String {
     }
 }
 
-/// The Table 2 text: ours beside the paper's.
-pub fn table2_text(rows: &[Table2Row], params: &Table2Params) -> String {
+/// The certified SE(2) verdicts of one Table 2 target (DESIGN §6.2): the undisturbed start
+/// (object at rest, fingers at `ω·b` out along the plan's normals) per ω, and `ω* = d*/b`.
+#[derive(Clone, Debug)]
+pub struct Certified {
+    /// Target name.
+    pub target: String,
+    /// Verdict name per ω (`caged`, `escapes`, `undecided`).
+    pub verdicts: Vec<String>,
+    /// `ω*` (`None` when the plan is not certified caged at contact).
+    pub omega_star: Option<f64>,
+    /// `d*` and `d_t` (m).
+    pub d_star: Option<f64>,
+    /// Translational margin `d_t` (m).
+    pub d_t: Option<f64>,
+}
+
+/// The certified column of Table 2: plans each target as `table2` does (same parameters, so the
+/// same fingers) and verifies every ω cell's start and the contact margins.
+pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliError> {
+    use caging_planner::report::{verify_plan, verify_report, VerifyInput};
+    use caging_planner::verify::{Pose, TrueObject, VerifyParams};
+    let plan_params = caging_planner::plan::PlanParams {
+        finger_radius: params.replay.finger_radius,
+        ..params.plan.clone()
+    };
+    let vp = VerifyParams::default();
+    let jobs: Vec<Shape> = caging_planner::replay::experiment::table2_targets();
+    let rows = parallel_map(jobs.len(), params.threads, |t| -> Result<Certified, CliError> {
+        let shape = &jobs[t];
+        let report = caging_planner::plan::plan(shape, &plan_params)
+            .map_err(|e| CliError::failure(format!("{}: {e}", shape.name())))?;
+        let verified = verify_plan(&report, &vp, &mut ())
+            .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
+        let plan = report
+            .plan()
+            .ok_or_else(|| CliError::failure(format!("{}: no plan", shape.name())))?;
+        let object = TrueObject::new(shape);
+        let mut verdicts = Vec::new();
+        for &w in &params.omegas {
+            let fingers: Vec<Vec2> = plan
+                .fingers
+                .iter()
+                .map(|f| f.position + f.normal * (w * plan.margin))
+                .collect();
+            let input = VerifyInput {
+                object: &object,
+                fingers: &fingers,
+                normals: None,
+                finger_radius: plan_params.finger_radius,
+                pose: Pose::default(),
+                b: None,
+            };
+            let r = verify_report(&input, &vp, &mut ())
+                .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
+            verdicts.push(r.json.verdict);
+        }
+        let j = verified.map(|v| v.json);
+        Ok(Certified {
+            target: shape.name().to_string(),
+            verdicts,
+            omega_star: j.as_ref().and_then(|j| j.omega_star),
+            d_star: j.as_ref().and_then(|j| j.d_star),
+            d_t: j.as_ref().and_then(|j| j.d_t),
+        })
+    });
+    rows.into_iter().collect()
+}
+
+/// The Table 2 text: ours beside the paper's, with the certified SE(2) verdict of each cell's undisturbed start and each
+/// target's `ω*` under the physics row.
+pub fn table2_text(
+    rows: &[Table2Row],
+    params: &Table2Params,
+    certified: &[Certified],
+) -> String {
     let e = &params.replay.error;
     let p = &params.replay.probes;
     let mut s = format!(
@@ -353,6 +426,16 @@ pub fn table2_text(rows: &[Table2Row], params: &Table2Params) -> String {
             ));
         }
         s.push('\n');
+        if let Some(c) = certified.iter().find(|c| c.target == row.target) {
+            let star = c
+                .omega_star
+                .map_or_else(|| "-".to_string(), |w| format!("{w:.3}"));
+            s.push_str(&format!("{:<12}{:>8}{:>9} ", "  certified", "ω*", star));
+            for v in &c.verdicts {
+                s.push_str(&format!("{:>13}", format!("{v}     ")));
+            }
+            s.push('\n');
+        }
         if let Some((_, b, passes)) = PAPER_TABLE2.iter().find(|(t, _, _)| *t == row.target) {
             s.push_str(&format!("{:<12}{:>8}{:>9.4} ", "  paper", "", b));
             for &w in &params.omegas {
@@ -368,20 +451,28 @@ pub fn table2_text(rows: &[Table2Row], params: &Table2Params) -> String {
     s
 }
 
-/// The `caging.table2/1` JSON.
-pub fn table2_json(rows: &[Table2Row]) -> Value {
+/// The `caging.table2/1` JSON, with each cell's certified verdict (`certified`: the SE(2)
+/// verdict of the undisturbed start) and each row's `omega_star`, `d_star`, `d_t`.
+pub fn table2_json(rows: &[Table2Row], certified: &[Certified]) -> Value {
     json!({
         "schema": "caging.table2/1",
-        "rows": rows.iter().map(|r| json!({
-            "target": r.target,
-            "margin": r.margin,
-            "cells": r.cells.iter().map(|c| json!({
-                "omega": c.omega,
-                "pass": c.tally.pass(),
-                "success_rate": c.tally.success_rate(),
-                "trials": c.tally.trials,
-            })).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
+        "rows": rows.iter().map(|r| {
+            let c = certified.iter().find(|c| c.target == r.target);
+            json!({
+                "target": r.target,
+                "margin": r.margin,
+                "omega_star": c.and_then(|c| c.omega_star),
+                "d_star": c.and_then(|c| c.d_star),
+                "d_t": c.and_then(|c| c.d_t),
+                "cells": r.cells.iter().enumerate().map(|(k, cell)| json!({
+                    "omega": cell.omega,
+                    "pass": cell.tally.pass(),
+                    "success_rate": cell.tally.success_rate(),
+                    "trials": cell.tally.trials,
+                    "certified": c.and_then(|c| c.verdicts.get(k)),
+                })).collect::<Vec<_>>(),
+            })
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -398,22 +489,25 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
     };
     let t = Instant::now();
     let rows = table2(&params).map_err(replay_error)?;
+    let physics = t.elapsed().as_secs_f64();
+    let certified = table2_certified(&params)?;
     let cells: usize = rows.iter().map(|r| r.cells.len()).sum();
     writeln!(
         err,
-        "table2: {} trials in {:.2} s on {} threads",
+        "table2: {} trials in {physics:.2} s, certified column in {:.2} s, on {} threads",
         cells * a.trials,
-        t.elapsed().as_secs_f64(),
+        t.elapsed().as_secs_f64() - physics,
         params.threads
     )?;
     if a.json {
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&table2_json(&rows)).map_err(CliError::failure)?
+            serde_json::to_string_pretty(&table2_json(&rows, &certified))
+                .map_err(CliError::failure)?
         )?;
     } else {
-        write!(out, "{}", table2_text(&rows, &params))?;
+        write!(out, "{}", table2_text(&rows, &params, &certified))?;
     }
     Ok(EXIT_OK)
 }

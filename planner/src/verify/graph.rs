@@ -7,7 +7,10 @@
 //!    stops at the first outside cell. None reached: **caged**.
 //! 3. Lower graph (obstacles from `A ⊕ B(r + δ)`, circumscribed arcs), the same search, run only
 //!    when the upper one reached outside. An outside cell reached: **escapes**, with the chain of
-//!    cells and a rotation point in each overlap (made into a path by [`super::path`]).
+//!    cells and a rotation point in each overlap (made into a path by [`super::path`]). A start
+//!    inside a lower obstacle (within `δ` of a finger, e.g. touching it) first moves by one short
+//!    translation, checked free with parry, to a nearby pose in a lower cell
+//!    ([`lower_search`]); the path then begins with that translation.
 //! 4. Otherwise double `M` (while `≤ max_slices`) and repeat; finally **undecided**.
 //!
 //! Both sides carry a slack of [`VERIFY_SNAP_UNITS`] grid units so that rounding onto the grid
