@@ -63,7 +63,7 @@ fn stepper_visits_every_stage() {
     }
     h.get_by_label("< back").click();
     h.run_steps(2);
-    assert_eq!(h.state().settings.stage, ViewStage::Plan);
+    assert_eq!(h.state().settings.stage, ViewStage::Verify);
     h.get_by_label("boundary").click();
     h.run_steps(2);
     assert_eq!(h.state().settings.stage, ViewStage::Boundary);
@@ -110,6 +110,54 @@ fn dragging_a_finger_changes_the_margin() {
         None => drop(h.get_by_label_contains("shown margin: none (no closure)")),
     }
     h.get_by_label_contains(&format!("plan margin b = {before:.6} m"));
+}
+
+/// The verify stage runs the certified SE(2) verifier off the UI thread on the shown fingers; its
+/// verdict is the planner's for the same plan (computed here independently through
+/// `report::verify_plan`), every verdict sentence names its model, and the θ slider shows
+/// the chosen slice.
+#[test]
+fn verify_stage_certifies_in_the_background_and_names_its_model() {
+    let mut h = harness(ViewStage::Verify, false);
+    let start = std::time::Instant::now();
+    while h.state().busy() || h.state().session.verify.is_none() {
+        assert!(start.elapsed().as_secs() < 300, "verification did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    h.run_steps(2);
+    let run = h
+        .state()
+        .session
+        .verify
+        .clone()
+        .expect("a verification")
+        .expect("the verifier ran");
+    let report = plan(&builtin::polygon(), &PlanParams::default()).unwrap();
+    let expected = caging_planner::report::verify_plan(
+        &report,
+        &caging_planner::verify::VerifyParams::default(),
+        &mut (),
+    )
+    .unwrap()
+    .expect("the default shape has a plan");
+    assert_eq!(run.json.verdict, expected.json.verdict);
+    assert_eq!(run.json.d_star, expected.json.d_star);
+    assert_eq!(run.json.escape_path, expected.json.escape_path);
+    let sentence = run.sentence("m");
+    assert!(sentence.contains("certified SE(2)") || sentence.contains("(SE(2))"));
+    h.get_by_label_contains(&sentence);
+    h.get_by_label_contains("d* (certified SE(2)) =");
+    h.get_by_label_contains("d_t (translational) =");
+    // The teaching verdict names its model too.
+    h.get_by_label_contains("(translational model, on the convex hull)");
+    assert_eq!(run.slices.len(), run.json.slices.min(360));
+    h.state_mut().queue(Command::SetVerifySlice(90));
+    h.run_steps(2);
+    assert_eq!(h.state().session.verify_slice, 90);
+    let theta = run.slices[90].theta.to_degrees();
+    h.get_by_label_contains(&format!("θ = {theta:.2}°"));
+    assert!((theta - 90.0 * 360.0 / run.slices.len() as f64).abs() < 1e-9);
 }
 
 #[test]
@@ -402,4 +450,17 @@ fn snapshot_search() {
 #[test]
 fn snapshot_plan() {
     snapshot(ViewStage::Plan);
+}
+
+#[test]
+fn snapshot_verify() {
+    let mut h = harness(ViewStage::Verify, true);
+    let start = std::time::Instant::now();
+    while h.state().busy() || h.state().session.verify.is_none() {
+        assert!(start.elapsed().as_secs() < 300, "verification did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.step();
+    }
+    h.run_steps(3);
+    h.snapshot("viewer_verify");
 }

@@ -11,6 +11,7 @@ use super::session::{analyse, is_quick, Analysis, Session, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
+use super::verify::{self as verifier, VerifyRun, VerifyTask};
 use super::worker::Job;
 use super::STORAGE_KEY;
 use caging_planner::input::builtin;
@@ -42,6 +43,9 @@ pub struct ViewerApp {
     job: Option<(u64, Job<Result<Analysis, String>>)>,
     replay_job: Option<(u64, Job<Result<ReplayRun, String>>)>,
     replay_playing: bool,
+    verify_job: Option<(u64, Job<Result<VerifyRun, String>>)>,
+    verify_playing: bool,
+    verify_stale: bool,
     serial: u64,
     dirty: bool,
     playing: bool,
@@ -82,6 +86,9 @@ impl ViewerApp {
             job: None,
             replay_job: None,
             replay_playing: false,
+            verify_job: None,
+            verify_playing: false,
+            verify_stale: false,
             serial: 0,
             dirty: false,
             playing: false,
@@ -118,7 +125,68 @@ impl ViewerApp {
 
     /// Whether a background job is running.
     pub fn busy(&self) -> bool {
-        self.job.is_some() || self.replay_job.is_some()
+        self.job.is_some() || self.replay_job.is_some() || self.verify_job.is_some()
+    }
+
+    /// What the verify stage checks: the shown fingers (the plan's, a candidate's or dragged).
+    fn verify_task(&self) -> Option<VerifyTask> {
+        let a = self.session.analysis.as_ref()?;
+        let f = self.session.fingers.as_ref()?;
+        Some(VerifyTask {
+            shape: self.session.shape.clone(),
+            fingers: f.list.iter().map(|x| x.position).collect(),
+            normals: f.list.iter().map(|x| x.normal).collect(),
+            finger_radius: a.report.params.finger_radius,
+            b: f.geometry.evaluation.margin,
+        })
+    }
+
+    /// Verifies the shown fingers: in the background with `ctx`, else on this thread. A newer
+    /// request replaces a running one (its result is dropped).
+    fn run_verify(&mut self, ctx: Option<&egui::Context>) {
+        self.verify_stale = false;
+        self.verify_playing = false;
+        self.session.verify_progress = 0.0;
+        let Some(task) = self.verify_task() else {
+            self.session.verify = None;
+            return;
+        };
+        if let Some((_, job)) = self.verify_job.take() {
+            job.cancel();
+        }
+        match ctx {
+            Some(ctx) => {
+                let job = Job::spawn("verifying (SE(2))", 0, ctx, move |_tick| {
+                    verifier::run(&task)
+                });
+                self.verify_job = Some((self.serial, job));
+            }
+            None => self.session.verify = Some(verifier::run(&task)),
+        }
+    }
+
+    /// Starts a verification when the verify stage shows none (or the fingers moved and the
+    /// drag ended: the debounce of teaching mode).
+    fn maybe_verify(&mut self, ctx: Option<&egui::Context>) {
+        if self.settings.stage != ViewStage::Verify || self.canvas.dragging.is_some() {
+            return;
+        }
+        let idle = self.verify_job.is_none();
+        if (self.session.verify.is_none() && idle) || self.verify_stale {
+            self.run_verify(ctx);
+        }
+    }
+
+    fn advance_verify(&mut self, ctx: &egui::Context) {
+        if !self.verify_playing {
+            return;
+        }
+        self.session.verify_progress += f64::from(ctx.input(|i| i.stable_dt)) * 0.25;
+        if self.session.verify_progress >= 1.0 {
+            self.session.verify_progress = 1.0;
+            self.verify_playing = false;
+        }
+        ctx.request_repaint();
     }
 
     /// Plans the session's shape: on the UI thread when quick, else as a background job.
@@ -164,6 +232,18 @@ impl ViewerApp {
                     self.session.replay = Some(result);
                 }
                 self.replay_job = None;
+            }
+        }
+        if let Some((serial, job)) = &self.verify_job {
+            if let Some(result) = job.poll() {
+                if *serial == self.serial {
+                    let escapes = matches!(&result, Ok(r) if r.json.escape_path.is_some());
+                    self.session.verify = Some(result);
+                    self.session.verify_slice = 0;
+                    self.session.verify_progress = 0.0;
+                    self.verify_playing = escapes;
+                }
+                self.verify_job = None;
             }
         }
     }
@@ -260,6 +340,18 @@ impl ViewerApp {
             Command::SetGeneration(g) => self.session.generation = g,
             Command::TogglePlay => self.toggle_play(),
             Command::RunReplay => self.run_replay(ctx),
+            Command::RunVerify => self.run_verify(ctx),
+            Command::SetVerifySlice(k) => self.session.verify_slice = k,
+            Command::ScrubVerifyPath(s) => {
+                self.session.verify_progress = s.clamp(0.0, 1.0);
+                self.verify_playing = false;
+            }
+            Command::ToggleVerifyPath => {
+                if !self.verify_playing && self.session.verify_progress >= 1.0 {
+                    self.session.verify_progress = 0.0;
+                }
+                self.verify_playing = !self.verify_playing;
+            }
             Command::ToggleReplay => {
                 if let Some(Ok(run)) = &self.session.replay {
                     let end = run.result.frames.last().map_or(0.0, |f| f.time);
@@ -284,6 +376,10 @@ impl ViewerApp {
                     job.cancel();
                     self.info("replay cancelled".into());
                 }
+                if let Some((_, job)) = self.verify_job.take() {
+                    job.cancel();
+                    self.info("verification cancelled".into());
+                }
             }
             Command::OpenFileDialog => self.dialog.show_at(self.settings.last_folder.as_deref()),
             Command::Refit => self.canvas.refit(),
@@ -301,6 +397,8 @@ impl ViewerApp {
             return;
         }
         let moved = f.drag_to(a, k, world, snap);
+        self.verify_stale = true;
+        self.session.verify = None;
         self.canvas.dragging = Some(moved);
         self.session.selected_finger = moved;
         self.session.candidate = None;
@@ -401,11 +499,10 @@ impl ViewerApp {
                 self.pending.push(Command::Step(-1));
             }
             if i.key_pressed(egui::Key::Space) {
-                let replay = self.settings.stage == ViewStage::Replay;
-                self.pending.push(if replay {
-                    Command::ToggleReplay
-                } else {
-                    Command::TogglePlay
+                self.pending.push(match self.settings.stage {
+                    ViewStage::Replay => Command::ToggleReplay,
+                    ViewStage::Verify => Command::ToggleVerifyPath,
+                    _ => Command::TogglePlay,
                 });
             }
             if i.key_pressed(egui::Key::R) {
@@ -462,7 +559,14 @@ impl ViewerApp {
                     format!("{:.1} s", j.elapsed()),
                 )
             });
-            if let Some((label, fraction, detail)) = plan.or(replay) {
+            let verify = self.verify_job.as_ref().map(|(_, j)| {
+                (
+                    j.label.clone(),
+                    j.fraction(),
+                    format!("{:.1} s", j.elapsed()),
+                )
+            });
+            if let Some((label, fraction, detail)) = plan.or(replay).or(verify) {
                 ui.spinner();
                 let bar = match fraction {
                     Some(f) => egui::ProgressBar::new(f).show_percentage(),
@@ -500,6 +604,8 @@ impl ViewerApp {
         self.shortcuts(&ctx);
         self.advance_playback(&ctx);
         self.advance_replay(&ctx);
+        self.advance_verify(&ctx);
+        self.maybe_verify(Some(&ctx));
         let mut commands = std::mem::take(&mut self.pending);
         egui::Panel::top("stepper").show(ui, |ui| {
             panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
@@ -535,12 +641,15 @@ impl ViewerApp {
             .default_size(360.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    let playing = if self.settings.stage == ViewStage::Replay {
-                        self.replay_playing
-                    } else {
-                        self.playing
+                    let playing = match self.settings.stage {
+                        ViewStage::Replay => self.replay_playing,
+                        ViewStage::Verify => self.verify_playing,
+                        _ => self.playing,
                     };
-                    let busy = self.replay_job.is_some();
+                    let busy = match self.settings.stage {
+                        ViewStage::Verify => self.verify_job.is_some(),
+                        _ => self.replay_job.is_some(),
+                    };
                     inspector(
                         ui,
                         &self.session,

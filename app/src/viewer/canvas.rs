@@ -339,6 +339,9 @@ pub fn paint(
         .as_ref()
         .and_then(|r| r.as_ref().ok())
         .filter(|_| stage == ViewStage::Replay);
+    if stage == ViewStage::Verify {
+        paint_verify(painter, t, session);
+    }
     match replay.and_then(|run| run.frame_at(session.replay_time)) {
         Some(frame) => paint_replay_frame(painter, t, frame),
         None if stage >= ViewStage::Plan => paint_fingers(painter, t, session, layers),
@@ -568,4 +571,38 @@ fn paint_legend(painter: &Painter, rect: Rect, session: &Session, settings: &Set
         FontId::proportional(13.0),
         Color32::GRAY,
     );
+}
+
+/// The verify stage: slice `k`'s obstacles `O_i(θ_k)` (each finger's colour) and the start's
+/// free cell (green), drawn at the reference point (a translation `t` at `c + t`), and the
+/// object along its escape path (pink) when there is one.
+fn paint_verify(painter: &Painter, t: &ToScreen, session: &Session) {
+    let Some(Ok(run)) = &session.verify else {
+        return;
+    };
+    let c = Vec2::new(run.json.reference_point[0], run.json.reference_point[1]);
+    if let Some(s) = run.slices.get(session.verify_slice.min(run.slices.len().saturating_sub(1))) {
+        for (i, rings) in s.obstacles.iter().enumerate() {
+            let color = palette::finger_color(i).gamma_multiply(0.7);
+            for ring in rings {
+                let pts: Vec<Vec2> = ring.iter().map(|p| p + c).collect();
+                painter.add(closed(t, &pts, Stroke::new(1.0, color)));
+            }
+        }
+        for ring in s.start_cell.iter().flatten() {
+            let pts: Vec<Vec2> = ring.iter().map(|p| p + c).collect();
+            painter.add(closed(t, &pts, Stroke::new(2.0, Color32::from_rgb(60, 200, 110))));
+        }
+        painter.circle_filled(t.to_screen(c), 3.0, Color32::from_rgb(60, 200, 110));
+    }
+    if let Some(path) = run.json.escape_path.as_ref() {
+        let track: Vec<Pos2> = path
+            .iter()
+            .map(|p| t.to_screen(Vec2::new(p[0], p[1]) + c))
+            .collect();
+        painter.add(Shape::line(track, Stroke::new(1.5, Color32::from_rgb(220, 60, 60))));
+        if let Some(o) = run.outline_along_path(session.verify_progress) {
+            painter.add(closed(t, &o, Stroke::new(2.5, Color32::from_rgb(255, 120, 200))));
+        }
+    }
 }

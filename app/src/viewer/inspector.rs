@@ -116,6 +116,11 @@ pub fn inspector(
             ui.separator();
             teaching(ui, session, commands);
         }
+        ViewStage::Verify => {
+            teaching(ui, session, commands);
+            ui.separator();
+            verify_panel(ui, session, u.as_str(), playing, busy, commands);
+        }
         ViewStage::Replay => {
             plan_summary(ui, session);
             ui.separator();
@@ -466,6 +471,93 @@ fn replay_panel(
                 run.result.frames.len(),
                 run.result.steps
             ));
+        }
+    }
+}
+
+/// The verify stage: the certified SE(2) verdict of the shown fingers, its margins, the θ slider
+/// and the escape path's player.
+fn verify_panel(
+    ui: &mut Ui,
+    session: &Session,
+    u: &str,
+    playing: bool,
+    busy: bool,
+    commands: &mut Vec<Command>,
+) {
+    ui.strong("Certified SE(2) verifier (the true object, translations and rotations)");
+    if ui
+        .add_enabled(!busy && session.fingers.is_some(), egui::Button::new("Verify again"))
+        .clicked()
+    {
+        commands.push(Command::RunVerify);
+    }
+    match &session.verify {
+        None => {
+            ui.label(if busy { "verifying…" } else { "not verified yet" });
+        }
+        Some(Err(e)) => {
+            ui.colored_label(palette::LIMITING, format!("Verification failed: {e}"));
+        }
+        Some(Ok(run)) => {
+            let color = if run.json.verdict == "caged" {
+                egui::Color32::LIGHT_GREEN
+            } else {
+                palette::LIMITING
+            };
+            ui.colored_label(color, RichText::new(run.sentence(u)).strong());
+            for line in run.margins(u) {
+                ui.label(line);
+            }
+            ui.label(format!(
+                "M = {} slices, δ = {:.6} {u}, ρ = {:.6} {u}",
+                run.json.slices, run.json.delta, run.json.rho
+            ));
+            timing(ui, session, run.json.ms);
+            let n = run.slices.len();
+            if n > 0 {
+                let mut k = session.verify_slice.min(n - 1);
+                let l = ui.label("slice k (θ_k)");
+                if ui
+                    .add(egui::Slider::new(&mut k, 0..=n - 1))
+                    .labelled_by(l.id)
+                    .changed()
+                {
+                    commands.push(Command::SetVerifySlice(k));
+                }
+                let s = &run.slices[k];
+                ui.label(format!(
+                    "θ = {:.2}°: {}",
+                    s.theta.to_degrees(),
+                    if s.start_outside {
+                        "the start is in the unbounded free cell"
+                    } else if s.start_cell.is_some() {
+                        "the start's free cell is drawn in green"
+                    } else {
+                        "the start is blocked at this orientation"
+                    }
+                ));
+            }
+            if run.json.escape_path.is_some() {
+                let mut t = session.verify_progress;
+                ui.horizontal(|ui| {
+                    if ui
+                        .button(if playing { "pause" } else { "play escape" })
+                        .on_hover_text("Space")
+                        .clicked()
+                    {
+                        commands.push(Command::ToggleVerifyPath);
+                    }
+                    let l = ui.label("along the path");
+                    if ui
+                        .add(egui::Slider::new(&mut t, 0.0..=1.0))
+                        .labelled_by(l.id)
+                        .changed()
+                    {
+                        commands.push(Command::ScrubVerifyPath(t));
+                    }
+                });
+            }
         }
     }
 }

@@ -33,6 +33,7 @@ pub mod session;
 pub mod state;
 pub mod stepper;
 pub mod teaching;
+pub mod verify;
 pub mod worker;
 
 pub use app::ViewerApp;

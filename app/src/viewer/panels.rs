@@ -46,6 +46,14 @@ pub enum Command {
     TogglePlay,
     /// Run the physics replay of the plan.
     RunReplay,
+    /// Run the certified SE(2) verifier on the shown fingers (in the background).
+    RunVerify,
+    /// Show slice `k` of the verifier's θ slider.
+    SetVerifySlice(usize),
+    /// Show the object at this progress `[0, 1]` along the escape path (stops the animation).
+    ScrubVerifyPath(f64),
+    /// Play / pause the escape path animation.
+    ToggleVerifyPath,
     /// Play / pause the replay.
     ToggleReplay,
     /// Show the replay at this simulated time.

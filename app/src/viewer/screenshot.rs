@@ -46,6 +46,13 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
             None => {}
         }
     }
+    if req.stage == ViewStage::Verify {
+        // Without a window the verifier runs here, and the picture shows its verdict.
+        app.apply(Command::RunVerify, None);
+        if let Some(Err(e)) = &app.session.verify {
+            anyhow::bail!("verification failed: {e}");
+        }
+    }
     let mut harness = egui_kittest::Harness::builder()
         .with_size(egui::vec2(req.size[0], req.size[1]))
         .wgpu()

@@ -197,6 +197,12 @@ pub struct Session {
     pub replay: Option<Result<super::replay::ReplayRun, String>>,
     /// Replay playback time, simulated seconds.
     pub replay_time: f64,
+    /// The last verification of the shown fingers (or why it failed).
+    pub verify: Option<Result<super::verify::VerifyRun, String>>,
+    /// The slice shown by the verify stage's θ slider.
+    pub verify_slice: usize,
+    /// Progress along the escape path, `[0, 1]`.
+    pub verify_progress: f64,
     /// Whether wall times are shown (off for reproducible screenshots and snapshots).
     pub show_timings: bool,
 }
@@ -216,6 +222,9 @@ impl Session {
             candidate: None,
             replay: None,
             replay_time: 0.0,
+            verify: None,
+            verify_slice: 0,
+            verify_progress: 0.0,
             show_timings: true,
         }
     }
@@ -238,6 +247,7 @@ impl Session {
                 self.plan_error = None;
                 self.replay = None;
                 self.replay_time = 0.0;
+                self.verify = None;
                 self.analysis = Some(a);
             }
             Err(e) => {

@@ -1,6 +1,6 @@
 //! The pipeline stepper: the stages the viewer walks through, each drawing what it added.
 //!
-//! boundary → pivots → hull → C/CC space → search → plan → replay.
+//! boundary → pivots → hull → C/CC space → search → plan → verify → replay.
 
 use serde::{Deserialize, Serialize};
 
@@ -19,19 +19,22 @@ pub enum ViewStage {
     Search,
     /// The chosen fingers, their CC regions, breaking segments and margins.
     Plan,
+    /// The certified SE(2) verdict of the shown fingers around the true object.
+    Verify,
     /// The plan executed in rapier: fingers contract from ω·b outside.
     Replay,
 }
 
 impl ViewStage {
     /// Every stage in order.
-    pub const ALL: [ViewStage; 7] = [
+    pub const ALL: [ViewStage; 8] = [
         ViewStage::Boundary,
         ViewStage::Pivots,
         ViewStage::Hull,
         ViewStage::Cspace,
         ViewStage::Search,
         ViewStage::Plan,
+        ViewStage::Verify,
         ViewStage::Replay,
     ];
 
@@ -44,6 +47,7 @@ impl ViewStage {
             ViewStage::Cspace => "cspace",
             ViewStage::Search => "search",
             ViewStage::Plan => "plan",
+            ViewStage::Verify => "verify",
             ViewStage::Replay => "replay",
         }
     }
@@ -57,6 +61,7 @@ impl ViewStage {
             "cspace" | "c-space" | "cc" => Some(Self::Cspace),
             "search" => Some(Self::Search),
             "plan" => Some(Self::Plan),
+            "verify" => Some(Self::Verify),
             "replay" => Some(Self::Replay),
             _ => None,
         }
@@ -82,6 +87,7 @@ impl ViewStage {
             ViewStage::Cspace => "The difference body D = conv(A) + (-conv(A)); CC(p) = p + D is the region where another finger's C-obstacle meets the one of the finger at p. Click a pivot to move its CC region.",
             ViewStage::Search => "Algorithm 1: gmax and τ per finger count; the GA's population per generation; the candidate set D (margin > τ) by scatter.",
             ViewStage::Plan => "The chosen cage: fingers, the CC regions of the selected finger's neighbours and their intersection, breaking segments. Drag a finger to see the margins change.",
+            ViewStage::Verify => "The certified SE(2) verifier (translations and rotations of the true object, not its hull): the obstacles O_i(θ) per slice with the start's free cell, the verdict, d_t, d* and ω*, and an escape path when there is one.",
             ViewStage::Replay => "The plan executed in rapier (the planner's replay): fingers start ω·b outside along their normals and contract on the true object, moved by the perception error and pushed by escape probes.",
         }
     }

@@ -72,8 +72,8 @@ impl Verdict {
     pub fn sentence(&self, units: &str) -> String {
         match self {
             Verdict::Caged { margin, pair } => format!(
-                "Caged: the object can be displaced by up to b = {margin:.6} {units} in any direction without escaping; \
-                 fingers {} and {} are the limiting pair.",
+                "Caged (translational model, on the convex hull): the hull can be displaced by up to b = {margin:.6} {units} in any direction without escaping; \
+                 fingers {} and {} are the limiting pair. The verify stage certifies the true object with rotations.",
                 pair.0, pair.1
             ),
             Verdict::NoClosure => "Cage broken: no closure. The finger normals no longer positively span the plane \

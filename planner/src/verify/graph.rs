@@ -440,14 +440,18 @@ fn setup_fingers(v: &Verifier<'_>, setup: &Setup) -> Vec<Vec2> {
 
 /// Directions tried per distance when the start lies inside a lower obstacle.
 const NUDGE_DIRECTIONS: usize = 32;
-/// Distances tried, in units of the lower graph's growth `δ + ε` (at least the arc tolerance).
-const NUDGE_STEPS: [f64; 5] = [1.5, 3.0, 6.0, 12.0, 24.0];
+/// The first distance tried, in units of the lower graph's growth `δ + ε` (at least the arc
+/// tolerance); each next one doubles, up to [`NUDGE_REACH`] `ρ`.
+const NUDGE_FIRST: f64 = 1.5;
+/// The farthest distance tried, relative to `ρ` (a start pinched between fingers may have to
+/// slide out along them, touching, until it is clear).
+const NUDGE_REACH: f64 = 4.0;
 
 /// The lower graph's search from the start or, when the start lies inside a lower obstacle
 /// (within `δ` of a finger, e.g. at contact), from a pose nearby reached by one short
 /// translation checked free with parry (the returned pose; the path then starts with that
-/// translation). Candidates: `NUDGE_DIRECTIONS` directions at each of `NUDGE_STEPS`, nearest
-/// first; each slice-0 cell is searched once, and the first that reaches outside wins.
+/// translation). Candidates: `NUDGE_DIRECTIONS` directions at doubling distances from
+/// `NUDGE_FIRST (δ + ε)` to `NUDGE_REACH ρ`, nearest first; each slice-0 cell is searched once, and the first that reaches outside wins.
 fn lower_search(
     v: &Verifier<'_>,
     low: &mut Graph,
@@ -467,10 +471,12 @@ fn lower_search(
     let base = (delta + setup.eps).max(tol);
     let mut tried = std::collections::HashSet::new();
     let mut last = Outcome::NoStart;
-    for s in NUDGE_STEPS {
+    let mut s = NUDGE_FIRST;
+    while s * base <= NUDGE_REACH * rho {
+        s *= 2.0;
         for j in 0..NUDGE_DIRECTIONS {
             let a = TAU * j as f64 / NUDGE_DIRECTIONS as f64;
-            let t = start.t() + Vec2::new(a.cos(), a.sin()) * (s * base);
+            let t = start.t() + Vec2::new(a.cos(), a.sin()) * (0.5 * s * base);
             let p = Pose::new(t.x, t.y, start.theta);
             let g = setup.grid.to_space(t);
             let loc = low.slice(0, &setup.grid, cancel)?.locate(g);
