@@ -534,7 +534,7 @@ fn verify_panel(
                     } else if s.start_cell.is_some() {
                         "the start's free cell is drawn in green"
                     } else {
-                        "the start is blocked at this orientation"
+                        "the start touches or lies in an obstacle here (fingers at contact)"
                     }
                 ));
             }
