@@ -11,8 +11,10 @@
 //! `d_t` uses the translational verdict (one slice, `δ = 0`), `d*` the SE(2) verifier; bisection
 //! verdicts run at `params.slices` without refinement, so the true margin lies in
 //! `[caged, escapes]`, a bracket about as wide as the slicing's `δ` plus the tolerance.
-//! `ω* = d*/b` when the translational margin `b` is given. `d_t` and `d*` are bisected on two
-//! threads.
+//! `ω* = d*/b` when the translational margin `b` is given. `d_t` runs on its own thread; once
+//! step 2 has bracketed `d*`, its steps 3 and 4 run on two threads. Step 4 starts from step 2's
+//! bracket (not step 3's result: a verdict or two more, in parallel), for `d_t` too, so both
+//! margins run the same steps and the results do not depend on the threads.
 
 use super::graph::{certify, Claim};
 use super::{Pose, TrueObject, Verifier, VerifyError, VerifyParams};
@@ -92,11 +94,15 @@ pub fn offset_margins(
     // The two margins are independent: one thread each (same results as in sequence).
     let margin = |translational: bool| -> Result<Option<Bracket>, VerifyError> {
         let mut v = Verifier::new(object, finger_radius, &flat)?;
-        bisect(&mut v, &pushed, start, translational)
+        bisect(&mut v, &pushed, start, translational, None)
     };
     let (d_t, d_star) = std::thread::scope(|s| {
         let t = s.spawn(|| margin(true));
-        let star = margin(false);
+        let star = (|| -> Result<Option<Bracket>, VerifyError> {
+            let mut v = Verifier::new(object, finger_radius, &flat)?;
+            let mut w = Verifier::new(object, finger_radius, &flat)?;
+            bisect(&mut v, &pushed, start, false, Some(&mut w))
+        })();
         (t.join(), star)
     });
     let d_t = d_t.map_err(|_| VerifyError::BadInput("margin thread panicked".into()))??;
@@ -115,7 +121,7 @@ pub fn offset_margins(
 /// Whether `claim` is certified at offset `d`.
 fn holds(
     v: &mut Verifier<'_>,
-    pushed: &dyn Fn(f64) -> Vec<Vec2>,
+    pushed: &(dyn Fn(f64) -> Vec<Vec2> + Sync),
     start: Pose,
     translational: bool,
     claim: Claim,
@@ -127,9 +133,10 @@ fn holds(
 /// The bracket of one margin (module doc, steps 1–4).
 fn bisect(
     v: &mut Verifier<'_>,
-    pushed: &dyn Fn(f64) -> Vec<Vec2>,
+    pushed: &(dyn Fn(f64) -> Vec<Vec2> + Sync),
     start: Pose,
     translational: bool,
+    second: Option<&mut Verifier<'_>>,
 ) -> Result<Option<Bracket>, VerifyError> {
     let rho = v.rho();
     let tol = v.params().bisection_tolerance * rho;
@@ -155,46 +162,83 @@ fn bisect(
         out.caged = d;
         d *= 2.0;
     }
-    let Some(mut hi) = open else {
+    let Some(hi) = open else {
         return Ok(Some(out));
     };
+    let known_caged = out.caged;
+    let steps_so_far = out.verdicts;
     // Step 3: the caged boundary.
-    while hi - out.caged > tol && out.verdicts < budget {
-        let mid = 0.5 * (out.caged + hi);
-        out.verdicts += 1;
-        if caged(v, mid)? {
-            out.caged = mid;
-        } else {
-            hi = mid;
+    let caged_boundary = |v: &mut Verifier<'_>| -> Result<(f64, f64, usize), VerifyError> {
+        // Returns the bracket `(caged, not caged)` and the verdicts spent.
+        let (mut lo, mut hi, mut n) = (known_caged, hi, steps_so_far);
+        while hi - lo > tol && n < budget {
+            let mid = 0.5 * (lo + hi);
+            n += 1;
+            if caged(v, mid)? {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
-    }
-    // Step 4: the escape boundary, from the first offset not caged upwards.
+        Ok((lo, hi, n - steps_so_far))
+    };
+    // Step 4: the escape boundary, from the first offset not caged upwards; `lo` is an offset
+    // known not to escape (certified caged).
     let escapes =
         |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
-    let mut lo = out.caged;
-    let mut e = hi;
-    let mut found = false;
-    for _ in 0..MAX_DOUBLINGS {
-        out.verdicts += 1;
-        if escapes(v, e)? {
-            found = true;
-            break;
+    let escape_boundary = |v: &mut Verifier<'_>,
+                           lo0: f64,
+                           e0: f64|
+     -> Result<(Option<f64>, usize), VerifyError> {
+        let mut lo = lo0;
+        let mut e = e0;
+        let mut n = 0;
+        let mut found = false;
+        for _ in 0..MAX_DOUBLINGS {
+            n += 1;
+            if escapes(v, e)? {
+                found = true;
+                break;
+            }
+            lo = e;
+            e += (e - lo0).max(tol) * 2.0;
         }
-        lo = e;
-        e += (e - out.caged).max(tol) * 2.0;
-    }
-    if !found {
+        if !found {
+            return Ok((None, n));
+        }
+        while e - lo > tol && steps_so_far + n < budget {
+            let mid = 0.5 * (lo + e);
+            n += 1;
+            if escapes(v, mid)? {
+                e = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok((Some(e), n))
+    };
+    // Both orders run the same steps: the result does not depend on the threads.
+    let ((caged_at, _, n3), (escape_at, n4)) = match second {
+        Some(w) => {
+            let (a, b) = std::thread::scope(|s| {
+                let a = s.spawn(|| caged_boundary(w));
+                let b = escape_boundary(v, known_caged, hi);
+                (a.join(), b)
+            });
+            let a = a.map_err(|_| VerifyError::BadInput("margin thread panicked".into()))??;
+            (a, b?)
+        }
+        None => {
+            let a = caged_boundary(v)?;
+            let b = escape_boundary(v, known_caged, hi)?;
+            (a, b)
+        }
+    };
+    out.caged = caged_at;
+    out.verdicts += n3 + n4;
+    let Some(e) = escape_at else {
         return Ok(Some(out));
-    }
-    while e - lo > tol && out.verdicts < budget {
-        let mid = 0.5 * (lo + e);
-        out.verdicts += 1;
-        if escapes(v, mid)? {
-            e = mid;
-        } else {
-            lo = mid;
-        }
-    }
+    };
     // The reported escape carries a checked path.
     let f = pushed(e);
     let checked = if translational {
