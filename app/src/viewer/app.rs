@@ -168,7 +168,7 @@ impl ViewerApp {
         }
         match ctx {
             Some(ctx) => {
-                let job = Job::spawn("verifying (SE(2))", 0, ctx, move |_tick| {
+                let job = Job::spawn("verifying (SE(2))", 0, ctx, move |_tick, _cancel| {
                     verifier::run(&task)
                 });
                 self.verify_job = Some((self.serial, job));
