@@ -20,6 +20,7 @@ use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
 use crate::spatial::etplanning::SpatialPlan;
 use crate::spatial::mesh::Solid;
+use crate::verify::{OffsetMargins, Pose, TrueObject, Verification};
 
 /// Pipeline stages, in the order the pipeline runs them; the `stage` timeline of the
 /// recordings counts them, and the viewer steps through the same names.
@@ -94,6 +95,23 @@ pub struct ReplayFrame {
     pub finger_radius: f64,
 }
 
+/// One certified verification (DESIGN §6.2): what the `verify/*` entities draw.
+#[derive(Clone, Copy, Debug)]
+pub struct VerifyEvent<'a> {
+    /// The true object.
+    pub object: &'a TrueObject,
+    /// Finger centres verified.
+    pub fingers: &'a [Vec2],
+    /// Finger radius.
+    pub finger_radius: f64,
+    /// Start pose.
+    pub start: Pose,
+    /// The verdict and its resolution.
+    pub verification: &'a Verification,
+    /// The offset margins, when computed.
+    pub margins: Option<&'a OffsetMargins>,
+}
+
 /// Receives what each stage produced (and, through its supertraits, every GA generation,
 /// every attempt of Algorithm 1, and whether to cancel).
 pub trait Recorder: AttemptObserver {
@@ -115,6 +133,8 @@ pub trait Recorder: AttemptObserver {
     fn replay_verdict(&mut self, _verdict: &str) {}
     /// A finished 3D plan ([`crate::spatial::etplanning::plan_spatial`]) of `solid`.
     fn spatial_plan(&mut self, _solid: &Solid, _plan: &SpatialPlan) {}
+    /// A certified verification of the cage.
+    fn verification(&mut self, _event: &VerifyEvent<'_>) {}
 }
 
 impl Recorder for () {}
@@ -172,5 +192,9 @@ impl Recorder for Tee<'_> {
     fn spatial_plan(&mut self, s: &Solid, p: &SpatialPlan) {
         self.0.spatial_plan(s, p);
         self.1.spatial_plan(s, p);
+    }
+    fn verification(&mut self, e: &VerifyEvent<'_>) {
+        self.0.verification(e);
+        self.1.verification(e);
     }
 }

@@ -30,6 +30,8 @@ mod replay;
 mod samples;
 /// `--save` on every headless subcommand.
 mod save;
+/// `caging verify` and `caging plan --verify` (issue 9).
+mod verify;
 
 use caging_e2e::rrd::{Recording, Row};
 use caging_e2e::{caging, dist, json_xy, workspace_root, TempDir};

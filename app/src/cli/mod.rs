@@ -1,6 +1,7 @@
 //! Command-line interface (DESIGN §9). One binary, `caging`:
 //! - no arguments: the viewer on the built-in default shape;
-//! - `plan`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`, `table1`: headless.
+//! - `plan`, `verify`, `bench`, `replay`, `table2`, `resolution`, `export-samples`, `view`, `table1`:
+//!   headless.
 //!
 //! Exit codes: 0 success (a plan), 3 no cage, 2 bad input or parameters, 1 anything else.
 //! Errors go to stderr as one line naming the file and the problem; no partial output file is
@@ -15,6 +16,7 @@ mod plan3d;
 mod replay;
 mod resolution;
 mod table2;
+mod verify;
 mod view;
 
 pub use common::{load_shape_arg, PlanFlags};
@@ -91,6 +93,8 @@ enum Command {
     ExportSamples(export::ExportArgs),
     /// The paper's Table 1 on every depth frame of a folder.
     Table1(depth::Table1Args),
+    /// Certify a cage in SE(2) (translations and rotations): verdict, escape path, d_t, d*, ω*.
+    Verify(verify::VerifyArgs),
     /// Open the viewer, or render one frame to a PNG with `--screenshot`.
     View(view::ViewArgs),
 }
@@ -125,6 +129,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> i32
         Some(Command::Table2(a)) => table2::run_table2(a, out, err),
         Some(Command::Resolution(a)) => resolution::run_resolution(a, out, err),
         Some(Command::ExportSamples(a)) => export::run(a, out, err),
+        Some(Command::Verify(a)) => verify::run(a, out),
         Some(Command::View(a)) => view::run(a, out),
         Some(Command::Table1(a)) => depth::run_table1(a, out),
     };

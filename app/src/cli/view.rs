@@ -107,6 +107,7 @@ pub fn open_default(out: &mut dyn Write, err: &mut dyn Write) -> CliResult {
             json: false,
             save: None,
             depth: Default::default(),
+            verify: false,
         };
         return super::plan::run(args, out);
     }

@@ -39,6 +39,7 @@ pub mod state;
 pub mod stepper;
 pub mod teaching;
 pub mod view3d;
+pub mod verify;
 pub mod worker;
 
 pub use app::ViewerApp;

@@ -55,6 +55,9 @@ pub struct PlanJson {
     pub concave: Option<ConcaveJson>,
     /// Stage timings in milliseconds.
     pub timing_ms: TimingJson,
+    /// The certified SE(2) verification (`caging plan --verify`), absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verify: Option<super::verify::VerifyJson>,
 }
 
 /// `shape`.
@@ -396,5 +399,6 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
             cspace: t.cspace,
             search: t.search,
         },
+        verify: None,
     }
 }

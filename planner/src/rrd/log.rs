@@ -35,6 +35,8 @@ const BOUNDARY_UI_RADIUS: f32 = 1.5;
 #[derive(Clone, Copy)]
 pub(crate) enum When {
     Static,
+    /// Slice index `k` on the `theta` timeline.
+    Theta(i64),
     Stage(Stage),
     Sim(f64),
     StageSim(Stage, f64),
@@ -161,6 +163,11 @@ impl Logger {
                 s.set_time_sequence(L::STAGE, stage.index());
                 s.log(entity, arch)
             }
+            When::Theta(k) => {
+                s.reset_time();
+                s.set_time_sequence(L::THETA, k);
+                s.log(entity, arch)
+            }
             When::Sim(t) | When::StageSim(_, t) => {
                 if !(t.is_finite() && t >= 0.0) {
                     self.error
@@ -190,7 +197,7 @@ impl Logger {
         self.emit(entity, When::Stage(stage), arch);
     }
 
-    fn text(&mut self, stage: Stage, level: &str, text: String) {
+    pub(crate) fn text(&mut self, stage: Stage, level: &str, text: String) {
         self.emit(
             L::PIPELINE_LOG,
             When::Stage(stage),

@@ -23,6 +23,7 @@ mod log;
 pub mod palette;
 mod sink;
 pub mod spatial;
+mod verify;
 
 pub use palette::finger_color;
 
@@ -33,7 +34,7 @@ use crate::hull::RoundedConvex;
 use crate::input::Shape;
 use crate::outcome::PlanReport;
 use crate::pivots::Pivots;
-use crate::recorder::{Recorder, ReplayFrame};
+use crate::recorder::{Recorder, ReplayFrame, VerifyEvent};
 use crate::search::ga::GenerationReport;
 use crate::search::SearchObserver;
 use rerun::{RecordingStream, RecordingStreamBuilder};
@@ -277,5 +278,8 @@ impl Recorder for RrdRecorder {
         plan: &crate::spatial::etplanning::SpatialPlan,
     ) {
         self.logger.spatial_plan(solid, plan);
+    }
+    fn verification(&mut self, event: &VerifyEvent<'_>) {
+        self.logger.verification(event);
     }
 }
