@@ -215,6 +215,7 @@ fn every_asset_plans_and_masks_are_read() {
     let golden = golden_defaults();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     let mut checked = 0;
+    let mut concave = 0;
     for sub in ["shapes", "shape-structure", "masks"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
             let p = e.path();
@@ -229,7 +230,13 @@ fn every_asset_plans_and_masks_are_read() {
             let (code, out, err) = run(&["plan", p.to_str().unwrap(), "--json"]);
             assert_eq!(code, if caged { 0 } else { 3 }, "{key}: exit code: {err}");
             let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-            if caged {
+            if caged && !v["concave"].is_null() {
+                // Concave targets: the hull stage is compared bit for bit by the golden test;
+                // Algorithm 1 now accepts a finger count only when its re-searched set is
+                // certified on the true object, so the result may have more fingers.
+                assert!(v["result"]["margin"].as_f64().is_some(), "{key}: margin");
+                concave += 1;
+            } else if caged {
                 let (got, want) = (&v["result"]["margin"], &expected["result"]["margin"]);
                 assert_eq!(got.as_f64(), want.as_f64(), "{key}: margin");
             } else {
@@ -239,6 +246,10 @@ fn every_asset_plans_and_masks_are_read() {
         }
     }
     assert_eq!(checked, golden.keys().filter(|k| k.starts_with("assets/")).count());
+    assert!(
+        concave > 0 && concave < checked,
+        "both convex and concave assets were planned: {concave} of {checked} concave"
+    );
 }
 
 #[test]
@@ -247,6 +258,7 @@ fn exact_equals_exhaustive_on_every_asset_for_3_and_4_fingers() {
     use caging_planner::search::SolverKind;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     let mut checked = 0;
+    let mut concave = 0;
     for sub in ["shapes", "shape-structure", "masks"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
             let Ok(shape) = caging_planner::input::load_shape(&e.path()) else {

@@ -107,6 +107,7 @@ pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radi
     );
     let palette: Vec<[u8; 4]> = (0..n).map(finger_color).collect();
 
+    let any_researched = fingers.iter().any(|f| f["researched"].as_bool() == Some(true));
     let segments = rec.only("margin/segments");
     assert_eq!(segments.time("stage"), Some(plan_stage));
     let strips = segments.strips();
@@ -114,10 +115,15 @@ pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radi
     for (k, (strip, f)) in strips.iter().zip(fingers).enumerate() {
         assert_eq!(strip.len(), 2, "{shape}: segment {k} has two ends");
         let margin = f["margin"].as_f64().unwrap();
-        assert!(
-            (dist(strip[0], strip[1]) - margin).abs() <= 1e-5 * s,
-            "{shape}: segment {k} length vs a_k {margin}"
-        );
+        // A re-searched concave plan keeps the hull plan's margins a_k (DESIGN §4: its
+        // tolerance is the certified d_t / d*), while its segments are drawn at the moved
+        // fingers: lengths and a_k agree only when no finger moved.
+        if !any_researched {
+            assert!(
+                (dist(strip[0], strip[1]) - margin).abs() <= 1e-5 * s,
+                "{shape}: segment {k} length vs a_k {margin}"
+            );
+        }
         assert!(
             close(strip[0], json_xy(&f["position"]), s),
             "{shape}: segment {k} starts at finger {k}"
@@ -234,6 +240,10 @@ fn plan_recordings_follow_the_layout_and_match_the_json() {
             ]
             .map(String::from),
         );
+        if !json["concave"].is_null() {
+            // A concave target also records its pockets and the re-searched fingers.
+            expected.extend(["concave/pockets", "concave/researched"].map(String::from));
+        }
         let found: BTreeSet<String> = rec.entities().into_iter().map(String::from).collect();
         assert_eq!(found, expected, "{shape}: entities of an exact-solver plan");
     }

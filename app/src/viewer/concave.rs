@@ -51,9 +51,11 @@ fn triangulate(p: &[Vec2]) -> Vec<[usize; 3]> {
                 j != i0
                     && j != i1
                     && j != i2
-                    && cross(a, b, p[j]) > 0.0
-                    && cross(b, c, p[j]) > 0.0
-                    && cross(c, a, p[j]) > 0.0
+                    // On the ear's boundary counts as inside: a reflex vertex on the
+                    // diagonal would otherwise let the ear cut through the polygon.
+                    && cross(a, b, p[j]) >= 0.0
+                    && cross(b, c, p[j]) >= 0.0
+                    && cross(c, a, p[j]) >= 0.0
             });
             if !inside {
                 out.push([i0, i1, i2]);

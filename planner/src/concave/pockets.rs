@@ -132,6 +132,7 @@ mod tests {
         assert_eq!(p[0].bridge, [Vec2::new(3.0, 3.0), Vec2::new(0.0, 3.0)]);
         assert_eq!(p[0].boundary.len(), 6);
         assert!((p[0].depth - 2.0).abs() < 1e-12);
-        assert!((p[0].length() - 6.0).abs() < 1e-12);
+        // The notch's stretch (3,3)→(2,3)→(2,1)→(1,1)→(1,3)→(0,3): 1 + 2 + 1 + 2 + 1.
+        assert!((p[0].length() - 7.0).abs() < 1e-12);
     }
 }
