@@ -258,7 +258,6 @@ fn exact_equals_exhaustive_on_every_asset_for_3_and_4_fingers() {
     use caging_planner::search::SolverKind;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     let mut checked = 0;
-    let mut concave = 0;
     for sub in ["shapes", "shape-structure", "masks"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
             let Ok(shape) = caging_planner::input::load_shape(&e.path()) else {

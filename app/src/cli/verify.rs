@@ -116,7 +116,7 @@ fn placement(a: &VerifyArgs, object: &TrueObject) -> Result<Placement, CliError>
             let p = Vec2::new(f.position[0], f.position[1]);
             let n = Vec2::new(f.normal[0], f.normal[1]);
             let len = n.norm();
-            if !(p.x.is_finite() && p.y.is_finite()) || !(len.is_finite() && len > 0.0) {
+            if !(p.x.is_finite() && p.y.is_finite() && len.is_finite() && len > 0.0) {
                 return Err(CliError::input(format!(
                     "{name}: finger {i} has a non-finite position or a zero normal"
                 )));

@@ -119,7 +119,7 @@ pub fn pocket_candidates(
         position: contact + normal * r,
     };
     let mut out = Vec::new();
-    if pts.len() < 2 || !(step > 0.0) {
+    if pts.len() < 2 || step.is_nan() || step <= 0.0 {
         return out;
     }
     let exact = matches!(estimate, NormalEstimate::Exact);

@@ -35,6 +35,11 @@ pub const PIVOT_COLOR: [u8; 4] = [255, 255, 255, 255];
 /// Colour of the difference body.
 pub const DIFFERENCE_BODY_COLOR: [u8; 4] = [120, 120, 255, 255];
 
+/// The pockets of a concave target (`concave/pockets`): translucent cyan.
+pub const POCKET_COLOR: [u8; 4] = [0, 200, 220, 200];
+/// Fingers re-searched into a pocket (`concave/researched`): magenta.
+pub const RESEARCHED_COLOR: [u8; 4] = [255, 0, 200, 255];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -52,8 +57,3 @@ mod tests {
         }
     }
 }
-
-/// The pockets of a concave target (`concave/pockets`): translucent cyan.
-pub const POCKET_COLOR: [u8; 4] = [0, 200, 220, 200];
-/// Fingers re-searched into a pocket (`concave/researched`): magenta.
-pub const RESEARCHED_COLOR: [u8; 4] = [255, 0, 200, 255];
