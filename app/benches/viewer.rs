@@ -3,8 +3,8 @@
 //! 2,000-point boundary (budget 8 ms: egui layout + painting + tessellation, CPU side).
 //! Each bench first asserts the known answer of what it measures.
 
-use caging_app::viewer::canvas::CanvasView;
 use caging_app::viewer::analysis::analyse;
+use caging_app::viewer::canvas::CanvasView;
 use caging_app::viewer::session::{Session, ShapeSource};
 use caging_app::viewer::state::Settings;
 use caging_app::viewer::teaching::Fingers;

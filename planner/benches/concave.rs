@@ -13,7 +13,12 @@ use std::path::Path;
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    for name in ["concave/hammer-2", "concave/fork-2", "concave/dejavu_E", "shapes/fa_cog"] {
+    for name in [
+        "concave/hammer-2",
+        "concave/fork-2",
+        "concave/dejavu_E",
+        "shapes/fa_cog",
+    ] {
         let shape = load_shape(&root.join(format!("assets/{name}.json"))).expect("asset");
         let mut params = PlanParams::default();
         params.concave.margins = false;
@@ -22,9 +27,10 @@ fn bench(c: &mut Criterion) {
             r.concave.as_ref().is_some_and(|c| c.certified),
             "{name}: certified"
         );
-        c.bench_function(&format!("concave plan + certification, 48 pivots: {name}"), |b| {
-            b.iter(|| plan(black_box(&shape), black_box(&params)).expect("plan"))
-        });
+        c.bench_function(
+            &format!("concave plan + certification, 48 pivots: {name}"),
+            |b| b.iter(|| plan(black_box(&shape), black_box(&params)).expect("plan")),
+        );
         let with = PlanParams::default();
         c.bench_function(&format!("concave plan + d_t + d*: {name}"), |b| {
             b.iter(|| plan(black_box(&shape), black_box(&with)).expect("plan"))

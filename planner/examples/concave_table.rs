@@ -14,11 +14,18 @@ fn files(args: &[String]) -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let roots: Vec<PathBuf> = if args.is_empty() {
         let shapes = root.join("assets/shapes");
-        ["dejavu_C", "dejavu_L", "fa_mug", "fa_cutlery", "fa_cog", "skimage_horse"]
-            .iter()
-            .map(|n| shapes.join(format!("{n}.json")))
-            .chain([root.join("assets/concave")])
-            .collect()
+        [
+            "dejavu_C",
+            "dejavu_L",
+            "fa_mug",
+            "fa_cutlery",
+            "fa_cog",
+            "skimage_horse",
+        ]
+        .iter()
+        .map(|n| shapes.join(format!("{n}.json")))
+        .chain([root.join("assets/concave")])
+        .collect()
     } else {
         args.iter().map(PathBuf::from).collect()
     };
@@ -56,7 +63,10 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let verbose = std::env::var_os("VERBOSE").is_some();
     let mut params = PlanParams::default();
-    if let Some(m) = std::env::var("MIN_SOLIDITY").ok().and_then(|s| s.parse().ok()) {
+    if let Some(m) = std::env::var("MIN_SOLIDITY")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
         params.convexify.min_solidity = m;
     }
     if std::env::var_os("NO_MARGINS").is_some() {
@@ -70,7 +80,9 @@ fn main() {
     let mut table2_rows = Vec::new();
     for f in files(&args) {
         let Ok(shape) = load_shape(&f) else { continue };
-        let Ok(r) = plan(&shape, &params) else { continue };
+        let Ok(r) = plan(&shape, &params) else {
+            continue;
+        };
         let Some(c) = &r.concave else { continue };
         total += 1;
         let p = r.plan();
@@ -79,8 +91,16 @@ fn main() {
         cert += c.certified as usize;
         ms.push(r.timing.total);
         worst = worst.max(r.timing.total);
-        let dt = c.margins.as_ref().and_then(|m| m.d_t.as_ref()).map(|b| b.caged);
-        let ds = c.margins.as_ref().and_then(|m| m.d_star.as_ref()).map(|b| b.caged);
+        let dt = c
+            .margins
+            .as_ref()
+            .and_then(|m| m.d_t.as_ref())
+            .map(|b| b.caged);
+        let ds = c
+            .margins
+            .as_ref()
+            .and_then(|m| m.d_star.as_ref())
+            .map(|b| b.caged);
         if let (Some(b), Some(dt), Some(ds)) = (c.b_hull, dt, ds) {
             bs.push(b);
             dts.push(dt);
@@ -149,7 +169,10 @@ fn main() {
     );
     if !table2_rows.is_empty() {
         println!();
-        let head: Vec<String> = TABLE2_OMEGAS.iter().map(|w| format!("ω = 1/{:.0}", 1.0 / w)).collect();
+        let head: Vec<String> = TABLE2_OMEGAS
+            .iter()
+            .map(|w| format!("ω = 1/{:.0}", 1.0 / w))
+            .collect();
         println!("| target | fingers | margin (d_t) | {} |", head.join(" | "));
         println!("|---|---|---|{}", "---|".repeat(head.len()));
         for r in &table2_rows {
@@ -158,7 +181,13 @@ fn main() {
                 .iter()
                 .map(|c| format!("{}/{}", c.tally.successes(), c.tally.trials))
                 .collect();
-            println!("| {} | {} | {:.4} | {} |", r.target, r.fingers, r.margin, cells.join(" | "));
+            println!(
+                "| {} | {} | {:.4} | {} |",
+                r.target,
+                r.fingers,
+                r.margin,
+                cells.join(" | ")
+            );
         }
     }
 }

@@ -16,7 +16,6 @@ use crate::etplanning::{et_planning, et_planning_gated, EtError, EtParams, Selec
 use crate::hull::RoundedConvex;
 use crate::input::{Outline, Shape};
 use crate::kernel::{bbox_diagonal, Vec2};
-use crate::verify::{offset_margins, Pose, Verifier, VerifyParams};
 use crate::margin::evaluate_pivot_set;
 use crate::pivots::{resample_pivots, Pivots};
 use crate::recorder::Recorder;
@@ -25,6 +24,7 @@ use crate::search::exhaustive::Exhaustive;
 use crate::search::ga::Ga;
 use crate::search::{MinScatter, SetSearch, SolverKind};
 use crate::tau::TauContext;
+use crate::verify::{offset_margins, Pose, Verifier, VerifyParams};
 use std::time::Instant;
 
 /// Plans `shape` with `params`, reporting nothing.

@@ -42,7 +42,11 @@ fn concave_assets() -> Vec<(String, Shape)> {
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
         .collect();
     files.sort();
-    assert_eq!(files.len(), 14, "DejaVu U, E and twelve Shape Structure outlines");
+    assert_eq!(
+        files.len(),
+        14,
+        "DejaVu U, E and twelve Shape Structure outlines"
+    );
     for f in files {
         let name = f.file_stem().unwrap().to_string_lossy().to_string();
         out.push((name, load_shape(&f).expect("asset loads")));
@@ -98,10 +102,16 @@ fn fingers(r: &PlanReport) -> (Vec<Vec2>, Vec<Vec2>, Vec<Vec2>) {
 
 fn caged_on_true_object(shape: &Shape, positions: &[Vec2], r: f64) -> bool {
     let object = TrueObject::new(shape);
-    verify::verify(&object, positions, r, Pose::default(), &VerifyParams::default())
-        .expect("verifier runs")
-        .verdict
-        .is_caged()
+    verify::verify(
+        &object,
+        positions,
+        r,
+        Pose::default(),
+        &VerifyParams::default(),
+    )
+    .expect("verifier runs")
+    .verdict
+    .is_caged()
 }
 
 #[test]
@@ -117,10 +127,16 @@ fn certified_concave_plans_touch_the_true_outline_span_the_plane_and_are_caged()
         if name == "fa_mug" {
             // The mug's concavity is its handle's hole, which planning ignores (DESIGN §6.2:
             // holes ignored); its outer outline is convex to within 2 %.
-            assert!(r.concave.is_none() && r.convexified.solidity > 0.98, "{name}");
+            assert!(
+                r.concave.is_none() && r.convexified.solidity > 0.98,
+                "{name}"
+            );
             continue;
         }
-        let c = r.concave.as_ref().unwrap_or_else(|| panic!("{name}: concave stage"));
+        let c = r
+            .concave
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: concave stage"));
         assert!(!r.convexified.convex, "{name} is concave");
         if !c.certified {
             continue;
@@ -139,7 +155,10 @@ fn certified_concave_plans_touch_the_true_outline_span_the_plane_and_are_caged()
             } else {
                 1e-9 * scale + params.convexify.traced_epsilon_px
             };
-            assert!(d <= tol, "{name} finger {k}: {d:e} from the outline (tol {tol:e})");
+            assert!(
+                d <= tol,
+                "{name} finger {k}: {d:e} from the outline (tol {tol:e})"
+            );
         }
         assert!(positively_span(&normals), "{name}: normals {normals:?}");
         assert!(
@@ -177,7 +196,10 @@ fn the_hull_plan_of_the_c_touches_air_and_the_researched_plan_does_not() {
         .iter()
         .filter(|f| distance_to_outline(&shape, f.contact) > 1e-6 * scale)
         .count();
-    assert!(air > 0, "the hull plan of the C touches nothing only through bridges");
+    assert!(
+        air > 0,
+        "the hull plan of the C touches nothing only through bridges"
+    );
     assert!(c.certified, "{}", c.note);
     let p = r.plan().unwrap();
     assert!(p.fingers.iter().any(|f| f.researched));
@@ -204,9 +226,15 @@ fn a_plan_whose_research_fails_says_so_and_tries_more_fingers() {
     let c = r.concave.as_ref().unwrap();
     assert_eq!(r.attempts.len(), 2);
     let a3 = &r.attempts[0];
-    assert!(a3.chosen.is_some() && !a3.accepted, "the hull has a 3-finger plan, refused");
+    assert!(
+        a3.chosen.is_some() && !a3.accepted,
+        "the hull has a 3-finger plan, refused"
+    );
     let note = a3.note.as_deref().expect("the refused attempt says why");
-    assert!(note.contains("certified caged on the true object"), "{note}");
+    assert!(
+        note.contains("certified caged on the true object"),
+        "{note}"
+    );
     assert!(r.attempts[1].accepted && c.certified, "{}", c.note);
     let (pos, _, _) = fingers(&r);
     assert_eq!(pos.len(), 4);
@@ -221,9 +249,14 @@ fn a_plan_whose_research_fails_says_so_and_tries_more_fingers() {
     let r = plan(&l, &PlanParams::default()).unwrap();
     let c = r.concave.as_ref().unwrap();
     assert!(!c.certified);
-    assert!(r.attempts.iter().all(|a| a.note.is_some()), "every attempt says why");
+    assert!(
+        r.attempts.iter().all(|a| a.note.is_some()),
+        "every attempt says why"
+    );
     let p = r.plan().expect("the hull plan is kept");
-    let PlanOutcome::Caged(hull) = &c.hull_outcome else { panic!("hull plan") };
+    let PlanOutcome::Caged(hull) = &c.hull_outcome else {
+        panic!("hull plan")
+    };
     assert_eq!(p.fingers.len(), hull.fingers.len());
     let scale = size(&l);
     for f in &p.fingers {
@@ -232,7 +265,11 @@ fn a_plan_whose_research_fails_says_so_and_tries_more_fingers() {
         assert!(!f.researched);
     }
     assert!(p.fingers.iter().any(|f| !f.on_object));
-    assert!(c.note.contains("not certified") && c.note.contains("touches air"), "{}", c.note);
+    assert!(
+        c.note.contains("not certified") && c.note.contains("touches air"),
+        "{}",
+        c.note
+    );
     assert!(c.margins.is_none());
     let j = serde_json::to_value(plan_json(&r)).unwrap();
     assert_eq!(j["concave"]["certified"], false);
@@ -256,7 +293,10 @@ fn without_research_a_concave_target_gets_its_hull_plan_bit_for_bit() {
     .unwrap();
     assert!(off.concave.is_none());
     assert_eq!(on.concave.as_ref().unwrap().hull_outcome, off.outcome);
-    assert_eq!(on.concave.as_ref().unwrap().hull_attempts.len(), off.attempts.len());
+    assert_eq!(
+        on.concave.as_ref().unwrap().hull_attempts.len(),
+        off.attempts.len()
+    );
 }
 
 #[test]
@@ -277,9 +317,11 @@ fn pockets_of_the_u_hold_its_notch() {
     let c = r.concave.unwrap();
     // The U's notch is its deepest pocket: deeper than half its height.
     let o = outer(&shape);
-    let (lo, hi) = o.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-        (l.min(p.y), h.max(p.y))
-    });
+    let (lo, hi) = o
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.y), h.max(p.y))
+        });
     let deepest = c.pockets.iter().map(|p| p.depth).fold(0.0, f64::max);
     assert!(deepest > 0.5 * (hi - lo), "deepest pocket {deepest}");
     for p in &c.pockets {

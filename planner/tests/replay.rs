@@ -582,14 +582,28 @@ fn replay_validation_reports_every_problem_at_once() {
         panic!("invalid parameters accepted");
     };
     assert_eq!(problems.len(), 4, "{problems:?}");
-    assert_eq!(problems[0], ReplayProblem::NotPositive { name: "dt", value: -1.0 });
+    assert_eq!(
+        problems[0],
+        ReplayProblem::NotPositive {
+            name: "dt",
+            value: -1.0
+        }
+    );
     assert_eq!(
         problems[1],
-        ReplayProblem::NotBelow { name: "omega", value: 1.5, limit: 1.0 }
+        ReplayProblem::NotBelow {
+            name: "omega",
+            value: 1.5,
+            limit: 1.0
+        }
     );
     assert_eq!(
         problems[2],
-        ReplayProblem::NotBelow { name: "error.max_scale", value: 0.7, limit: 0.5 }
+        ReplayProblem::NotBelow {
+            name: "error.max_scale",
+            value: 0.7,
+            limit: 0.5
+        }
     );
     assert!(
         matches!(problems[3], ReplayProblem::Negative { name: "probes.max_speed", value } if value.is_nan()),

@@ -781,7 +781,10 @@ fn rounded_fingers_report_recomputable_depths() {
         assert!(f.depth >= r.margin);
     }
     for finger in &r.fingers {
-        assert!((a.depth(finger.position) + 0.01).abs() < 1e-12, "centre on ∂(A ⊕ B(r))");
+        assert!(
+            (a.depth(finger.position) + 0.01).abs() < 1e-12,
+            "centre on ∂(A ⊕ B(r))"
+        );
     }
     assert!(r.margin <= r.margin_pair.unwrap() / 2.0 + 1e-12);
 }

@@ -175,10 +175,19 @@ fn plan_json_follows_the_contract() {
         .map(|k| t[*k].as_f64().unwrap_or_else(|| panic!("timing_ms.{k}")))
         .collect();
     assert!(stages.iter().all(|&x| x >= 0.0), "{t}");
-    assert!(t["search"].as_f64().unwrap() > 0.0, "the search took time: {t}");
-    assert!(t["cspace"].as_f64().unwrap() > 0.0, "the C-space took time: {t}");
+    assert!(
+        t["search"].as_f64().unwrap() > 0.0,
+        "the search took time: {t}"
+    );
+    assert!(
+        t["cspace"].as_f64().unwrap() > 0.0,
+        "the C-space took time: {t}"
+    );
     let sum: f64 = stages.iter().sum();
-    assert!(total > 0.0 && sum <= total * (1.0 + 1e-9), "stages {sum} ms > total {total} ms");
+    assert!(
+        total > 0.0 && sum <= total * (1.0 + 1e-9),
+        "stages {sum} ms > total {total} ms"
+    );
     assert!(v["hull"].as_array().unwrap().len() >= 3);
 }
 
@@ -207,7 +216,10 @@ fn golden_defaults() -> serde_json::Map<String, serde_json::Value> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../planner/tests/golden/plans.json");
     let text = std::fs::read_to_string(&path).expect("the golden baseline is in the repository");
     let v: serde_json::Value = serde_json::from_str(&text).expect("golden JSON");
-    v["default"].as_object().expect("default parameter set").clone()
+    v["default"]
+        .as_object()
+        .expect("default parameter set")
+        .clone()
 }
 
 #[test]
@@ -245,7 +257,10 @@ fn every_asset_plans_and_masks_are_read() {
             checked += 1;
         }
     }
-    assert_eq!(checked, golden.keys().filter(|k| k.starts_with("assets/")).count());
+    assert_eq!(
+        checked,
+        golden.keys().filter(|k| k.starts_with("assets/")).count()
+    );
     assert!(
         concave > 0 && concave < checked,
         "both convex and concave assets were planned: {concave} of {checked} concave"
@@ -298,7 +313,10 @@ fn params_file_sets_the_plan_and_flags_override_it() {
     assert_eq!(v["params"]["pivots"], 36, "from the file");
     assert_eq!(v["params"]["max_fingers"], 5, "from the file");
     assert_eq!(v["params"]["seed"], 9, "from the file");
-    assert_eq!(v["params"]["min_fingers"], 3, "missing keys keep their defaults");
+    assert_eq!(
+        v["params"]["min_fingers"], 3,
+        "missing keys keep their defaults"
+    );
     let (code, out, err) = run(&["plan", "polygon", "--params", f, "--pivots", "40", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
@@ -311,7 +329,13 @@ fn params_file_sets_the_plan_and_flags_override_it() {
         ..Default::default()
     };
     std::fs::write(&full, serde_json::to_string(&params).unwrap()).unwrap();
-    let (code, out, _) = run(&["plan", "polygon", "--params", full.to_str().unwrap(), "--json"]);
+    let (code, out, _) = run(&[
+        "plan",
+        "polygon",
+        "--params",
+        full.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["params"]["pivots"], 30);
@@ -335,7 +359,10 @@ fn params_file_sets_the_plan_and_flags_override_it() {
         assert_eq!(code, 2, "{name}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{name}: one line: {err}");
         if name != "invalid.json" {
-            assert!(err.contains(name), "{name}: the error names the file: {err}");
+            assert!(
+                err.contains(name),
+                "{name}: the error names the file: {err}"
+            );
         }
         assert!(!save.exists(), "{name}: no recording");
     }

@@ -9,8 +9,9 @@ fn a_concave_recording_holds_its_pockets_and_researched_fingers() {
     // it (planner/tests/concave.rs checks the geometry).
     let dir = TempDir::new("concave_rrd");
     let file = dir.join("u.rrd");
-    let shape = caging_planner::input::load_shape(&workspace_root().join("assets/concave/dejavu_U.json"))
-        .unwrap();
+    let shape =
+        caging_planner::input::load_shape(&workspace_root().join("assets/concave/dejavu_U.json"))
+            .unwrap();
     let mut rec = RrdRecorder::create(&file, "caging").unwrap();
     let report = plan_with_recorder(&shape, &PlanParams::default(), &mut rec).unwrap();
     rec.finish().unwrap();

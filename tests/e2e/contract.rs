@@ -8,7 +8,9 @@ use super::*;
 type P = [f64; 2];
 
 fn xy(v: &Value, what: &str) -> P {
-    let a = v.as_array().unwrap_or_else(|| panic!("{what}: not an array: {v}"));
+    let a = v
+        .as_array()
+        .unwrap_or_else(|| panic!("{what}: not an array: {v}"));
     assert_eq!(a.len(), 2, "{what}: [x, y]");
     [
         a[0].as_f64().unwrap_or_else(|| panic!("{what}: x")),
@@ -70,7 +72,9 @@ fn signed_dist(p: P, poly: &[P]) -> f64 {
     let n = poly.len();
     let edges = (0..n).map(|i| (poly[i], poly[(i + 1) % n]));
     let inside = n >= 3 && edges.clone().all(|(a, b)| cross(a, b, p) >= 0.0);
-    let d = edges.map(|(a, b)| seg_dist(p, a, b)).fold(f64::INFINITY, f64::min);
+    let d = edges
+        .map(|(a, b)| seg_dist(p, a, b))
+        .fold(f64::INFINITY, f64::min);
     if inside {
         -d
     } else {
@@ -101,14 +105,21 @@ fn check_contract(v: &Value, name: &str) {
         .collect();
     assert!(hull_pts.len() >= 3, "{name}: hull");
     let pivots = v["pivots"].as_array().expect("pivots");
-    assert_eq!(pivots.len() as u64, v["params"]["pivots"].as_u64().unwrap(), "{name}");
+    assert_eq!(
+        pivots.len() as u64,
+        v["params"]["pivots"].as_u64().unwrap(),
+        "{name}"
+    );
     for p in pivots {
         xy(&p["position"], "pivot position");
         xy(&p["normal"], "pivot normal");
     }
     for a in v["attempts"].as_array().expect("attempts") {
         assert!(a["fingers"].is_u64(), "{name}: attempts[].fingers");
-        assert!(a["global_max"].is_f64() || a["global_max"].is_null(), "{name}: global_max");
+        assert!(
+            a["global_max"].is_f64() || a["global_max"].is_null(),
+            "{name}: global_max"
+        );
         assert!(a["tau"].is_f64(), "{name}: attempts[].tau");
         assert!(a["accepted"].is_boolean(), "{name}: attempts[].accepted");
     }
@@ -119,16 +130,22 @@ fn check_contract(v: &Value, name: &str) {
     }
     let fingers = r["fingers"].as_array().expect("result.fingers");
     for f in fingers {
-        assert!(f["pivot"].is_u64() && f["margin"].is_f64(), "{name}: finger");
+        assert!(
+            f["pivot"].is_u64() && f["margin"].is_f64(),
+            "{name}: finger"
+        );
         xy(&f["normal"], "finger normal");
         assert_eq!(
-            f["position"], pivots[f["pivot"].as_u64().unwrap() as usize]["position"],
+            f["position"],
+            pivots[f["pivot"].as_u64().unwrap() as usize]["position"],
             "{name}: fingers[].pivot indexes pivots"
         );
     }
 
     // The planning body: the object's hull grown by the finger radius.
-    let finger_radius = v["params"]["finger_radius"].as_f64().expect("finger_radius");
+    let finger_radius = v["params"]["finger_radius"]
+        .as_f64()
+        .expect("finger_radius");
     let body = &v["hull_exact"];
     let object = &v["object_hull"];
     let radius = body["radius"].as_f64().unwrap();
@@ -137,8 +154,16 @@ fn check_contract(v: &Value, name: &str) {
         (radius - (object_radius + finger_radius)).abs() <= 1e-12 * (1.0 + radius),
         "{name}: hull_exact.radius {radius} = object's {object_radius} + r {finger_radius}"
     );
-    let core: Vec<P> = body["core"].as_array().unwrap().iter().map(|p| xy(p, "core")).collect();
-    assert_eq!(body["core"], object["core"], "{name}: grown from the object's core");
+    let core: Vec<P> = body["core"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| xy(p, "core"))
+        .collect();
+    assert_eq!(
+        body["core"], object["core"],
+        "{name}: grown from the object's core"
+    );
     let scale = v["shape"]["boundary_length"].as_f64().unwrap();
     let tol = 1e-9 * scale;
     // `hull` samples the planning body's boundary: every point at distance `radius` from the
@@ -152,15 +177,27 @@ fn check_contract(v: &Value, name: &str) {
         );
     }
     if radius > 0.0 {
-        let mean = hull_pts.iter().map(|p| signed_dist(*p, &hull(core.clone()))).sum::<f64>()
+        let mean = hull_pts
+            .iter()
+            .map(|p| signed_dist(*p, &hull(core.clone())))
+            .sum::<f64>()
             / hull_pts.len() as f64;
-        assert!((mean - radius).abs() < 0.5 * radius, "{name}: hull is the grown body");
+        assert!(
+            (mean - radius).abs() < 0.5 * radius,
+            "{name}: hull is the grown body"
+        );
     }
     // Finger centres lie on the planning body's boundary.
-    let positions: Vec<P> = fingers.iter().map(|f| xy(&f["position"], "position")).collect();
+    let positions: Vec<P> = fingers
+        .iter()
+        .map(|f| xy(&f["position"], "position"))
+        .collect();
     for p in &positions {
         let d = signed_dist(*p, &hull(core.clone()));
-        assert!((d - radius).abs() <= 1e-6 * scale, "{name}: finger {p:?} off the body ({d})");
+        assert!(
+            (d - radius).abs() <= 1e-6 * scale,
+            "{name}: finger {p:?} off the body ({d})"
+        );
     }
 
     // Every margin from the JSON alone: D = K ⊕ −K with K = core ⊕ B(radius).
@@ -185,7 +222,10 @@ fn check_contract(v: &Value, name: &str) {
     }
     let b = e.iter().copied().fold(f64::INFINITY, f64::min);
     let reported = r["margin"].as_f64().unwrap();
-    assert!((b - reported).abs() <= tol, "{name}: margin {reported}, recomputed {b}");
+    assert!(
+        (b - reported).abs() <= tol,
+        "{name}: margin {reported}, recomputed {b}"
+    );
 }
 
 #[test]

@@ -12,8 +12,18 @@ use std::path::{Path, PathBuf};
 
 /// Number tokens a mutation may put in place of a number.
 const NUMBERS: [&str; 12] = [
-    "NaN", "Infinity", "-Infinity", "1e308", "-1e308", "1e-320", "0", "-0", "\"1\"", "null",
-    "[]", "12345678901234567890123",
+    "NaN",
+    "Infinity",
+    "-Infinity",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "0",
+    "-0",
+    "\"1\"",
+    "null",
+    "[]",
+    "12345678901234567890123",
 ];
 
 fn assets_with(ext: &str) -> Vec<PathBuf> {
@@ -43,7 +53,9 @@ fn number_spans(text: &[u8]) -> Vec<(usize, usize)> {
         if c == b'-' || c.is_ascii_digit() {
             let start = i;
             i += 1;
-            while i < text.len() && matches!(text[i], b'0'..=b'9' | b'.' | b'e' | b'E' | b'+' | b'-') {
+            while i < text.len()
+                && matches!(text[i], b'0'..=b'9' | b'.' | b'e' | b'E' | b'+' | b'-')
+            {
                 i += 1;
             }
             spans.push((start, i));
@@ -157,10 +169,8 @@ fn a_seeded_corpus_of_mutated_real_inputs_never_panics_and_leaves_no_output() {
     let dir = TempDir::new("corpus");
     let mut rng = Rng::new(13);
     let (mut runs, mut rejected) = (0usize, 0usize);
-    let mut cases: Vec<(PathBuf, bool)> = assets_with("json")
-        .into_iter()
-        .map(|p| (p, true))
-        .collect();
+    let mut cases: Vec<(PathBuf, bool)> =
+        assets_with("json").into_iter().map(|p| (p, true)).collect();
     cases.extend(assets_with("png").into_iter().map(|p| (p, false)));
     const PER_FILE: usize = 70;
     for (path, json) in &cases {
@@ -183,5 +193,8 @@ fn a_seeded_corpus_of_mutated_real_inputs_never_panics_and_leaves_no_output() {
     }
     assert!(runs >= 2000, "only {runs} cases");
     // The corpus must reach both sides of the boundary: many rejections, and some survivors.
-    assert!(rejected > runs / 4 && rejected < runs, "{rejected} of {runs} rejected");
+    assert!(
+        rejected > runs / 4 && rejected < runs,
+        "{rejected} of {runs} rejected"
+    );
 }

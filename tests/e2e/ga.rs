@@ -56,7 +56,10 @@ fn ga_recording_has_one_row_per_generation_and_monotone_best_margin() {
     assert!(reports.len() > 10, "the GA ran");
     let views: BTreeSet<&str> = rec.blueprint_views.iter().map(String::as_str).collect();
     for v in ["2D", "BarChart", "TimeSeries", "TextLog", "TextDocument"] {
-        assert!(views.contains(v), "GA blueprint lacks a {v} view (has {views:?})");
+        assert!(
+            views.contains(v),
+            "GA blueprint lacks a {v} view (has {views:?})"
+        );
     }
     let history = rec.rows_of("search/history");
     assert_eq!(history.len(), 1, "search/history: one bar chart");

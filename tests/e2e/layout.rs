@@ -107,7 +107,9 @@ pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radi
     );
     let palette: Vec<[u8; 4]> = (0..n).map(finger_color).collect();
 
-    let any_researched = fingers.iter().any(|f| f["researched"].as_bool() == Some(true));
+    let any_researched = fingers
+        .iter()
+        .any(|f| f["researched"].as_bool() == Some(true));
     let segments = rec.only("margin/segments");
     assert_eq!(segments.time("stage"), Some(plan_stage));
     let strips = segments.strips();

@@ -6,18 +6,18 @@
 
 /// The writes are atomic: bad input leaves nothing, a file is complete under its name.
 mod atomic;
-/// Concave recordings: pockets and re-searched fingers.
-mod concave;
 /// Bad input, exit codes and the JSON contract of `caging plan` (issue 2).
 mod cli;
+/// Concave recordings: pockets and re-searched fingers.
+mod concave;
 /// The `caging.plan/1` JSON contract, margins recomputed from it.
 mod contract;
 /// A seeded corpus of mutated real inputs through `caging plan` (issue 13).
 mod corpus;
-/// Same input and seed, same content.
-mod determinism;
 /// Depth frames through the CLI (issue 11).
 mod depth;
+/// Same input and seed, same content.
+mod determinism;
 /// The GA's generations in a recording.
 mod ga;
 /// Plan recordings: layout and agreement with the JSON.

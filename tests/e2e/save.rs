@@ -15,7 +15,11 @@ fn saved_equals_printed(dir: &TempDir, name: &str, args: &[&str], schema: &str) 
     let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{name}: {e}"));
     let saved: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(saved["schema"], schema, "{name}");
-    assert_eq!(saved, out.json(), "{name}: the file is the printed document");
+    assert_eq!(
+        saved,
+        out.json(),
+        "{name}: the file is the printed document"
+    );
 }
 
 #[test]
@@ -28,8 +32,18 @@ fn every_report_subcommand_saves_its_document() {
     )
     .unwrap();
     let folder = shapes.path().to_str().unwrap();
-    saved_equals_printed(&dir, "bench.json", &["bench", folder, "--no-exhaustive"], "caging.bench/1");
-    saved_equals_printed(&dir, "table2.json", &["table2", "--trials", "1"], "caging.table2/1");
+    saved_equals_printed(
+        &dir,
+        "bench.json",
+        &["bench", folder, "--no-exhaustive"],
+        "caging.bench/1",
+    );
+    saved_equals_printed(
+        &dir,
+        "table2.json",
+        &["table2", "--trials", "1"],
+        "caging.table2/1",
+    );
     saved_equals_printed(
         &dir,
         "resolution.json",
@@ -51,7 +65,13 @@ fn every_report_subcommand_saves_its_document() {
     }
     assert_eq!(
         dir.files(),
-        ["bench.json", "plan.rrd", "replay.rrd", "resolution.json", "table2.json"],
+        [
+            "bench.json",
+            "plan.rrd",
+            "replay.rrd",
+            "resolution.json",
+            "table2.json"
+        ],
         "only finished files, no temporary ones"
     );
 }
@@ -63,14 +83,28 @@ fn a_save_that_cannot_be_written_fails_naming_the_file() {
     let save = nowhere.to_str().unwrap();
     for args in [
         vec!["table2", "--trials", "1", "--save", save],
-        vec!["resolution", "--trials", "1", "--px-per-cm", "2", "--save", save],
+        vec![
+            "resolution",
+            "--trials",
+            "1",
+            "--px-per-cm",
+            "2",
+            "--save",
+            save,
+        ],
     ] {
         let out = caging(&args);
         assert_eq!(out.code, 1, "{args:?}: {}", out.stderr);
         assert!(out.stderr.contains("out.json"), "{args:?}: {}", out.stderr);
     }
     // Bad input: exit 2 before anything is written.
-    let out = caging(&["table2", "--trials", "0", "--save", dir.join("t.json").to_str().unwrap()]);
+    let out = caging(&[
+        "table2",
+        "--trials",
+        "0",
+        "--save",
+        dir.join("t.json").to_str().unwrap(),
+    ]);
     assert_eq!(out.code, 2, "{}", out.stderr);
     assert!(dir.files().is_empty(), "{:?}", dir.files());
 }

@@ -75,7 +75,10 @@ fn square_is_caged_at_a_quarter_and_escapes_at_a_half_with_the_contract_fields()
     let d_star = f(&v["d_star"]);
     assert!(d_star <= SE2_OPEN - 0.015 + 1e-9 && d_star > SE2_OPEN - 0.015 - 3.0 * delta);
     let d_t = f(&v["d_t"]);
-    assert!(d_t <= T_OPEN - 0.015 + 1e-9 && d_t > T_OPEN - 0.015 - 0.01 * rho, "{d_t}");
+    assert!(
+        d_t <= T_OPEN - 0.015 + 1e-9 && d_t > T_OPEN - 0.015 - 0.01 * rho,
+        "{d_t}"
+    );
     // No plan: no b, no ω*.
     assert!(v["omega_star"].is_null());
 
@@ -118,7 +121,11 @@ fn table_output_names_the_model_and_exit_codes_follow_the_verdict() {
         "0.01",
     ]);
     assert_eq!(out.code, 0, "{}", out.stderr);
-    assert!(out.stdout.contains("caged (certified, SE(2)"), "{}", out.stdout);
+    assert!(
+        out.stdout.contains("caged (certified, SE(2)"),
+        "{}",
+        out.stdout
+    );
     // --offset pushes the same fingers out along their (radial) normals: 0.015 + 0.015 > d*.
     let out = caging(&[
         "verify",
@@ -131,7 +138,11 @@ fn table_output_names_the_model_and_exit_codes_follow_the_verdict() {
         "0.015",
     ]);
     assert_eq!(out.code, 3, "{}", out.stdout);
-    assert!(out.stdout.contains("escapes (certified, SE(2))"), "{}", out.stdout);
+    assert!(
+        out.stdout.contains("escapes (certified, SE(2))"),
+        "{}",
+        out.stdout
+    );
     assert!(out.stdout.contains("escape path"), "{}", out.stdout);
 }
 
@@ -164,7 +175,13 @@ fn plan_verify_adds_the_object_and_a_plan_file_is_read_back() {
     // The plan file read back by `caging verify --plan` gives the same verdict and margins.
     let file = dir.join("plan.json");
     std::fs::write(&file, &out.stdout).unwrap();
-    let (code, w) = verify_json(&["verify", "rectangle", "--plan", file.to_str().unwrap(), "--json"]);
+    let (code, w) = verify_json(&[
+        "verify",
+        "rectangle",
+        "--plan",
+        file.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(code, 0);
     assert_eq!(w["verdict"], "caged");
     assert_eq!(w["d_star"], v["d_star"]);
@@ -185,7 +202,10 @@ fn plan_verify_adds_the_object_and_a_plan_file_is_read_back() {
     // The table gets one verify line.
     let out = caging(&["plan", "rectangle", "--finger-radius", "0.01", "--verify"]);
     assert_eq!(
-        out.stdout.lines().filter(|l| l.starts_with("verify: ")).count(),
+        out.stdout
+            .lines()
+            .filter(|l| l.starts_with("verify: "))
+            .count(),
         1,
         "{}",
         out.stdout
@@ -255,7 +275,11 @@ fn assert_bad(args: &[&str], names: &str, problem: &str) {
     assert!(out.stdout.is_empty(), "{}", out.stdout);
     assert_eq!(out.stderr.trim_end().lines().count(), 1, "{}", out.stderr);
     assert!(out.stderr.contains(names), "names {names}: {}", out.stderr);
-    assert!(out.stderr.contains(problem), "says {problem}: {}", out.stderr);
+    assert!(
+        out.stderr.contains(problem),
+        "says {problem}: {}",
+        out.stderr
+    );
     assert!(dir.files().is_empty(), "no file left: {:?}", dir.files());
 }
 
@@ -263,7 +287,14 @@ fn assert_bad(args: &[&str], names: &str, problem: &str) {
 fn bad_input_is_exit_2_with_one_line_and_no_file() {
     // A finger inside the object (Collides).
     assert_bad(
-        &["verify", "rectangle", "--fingers", "0.0,0.0,0.2,0.0", "--finger-radius", "0.01"],
+        &[
+            "verify",
+            "rectangle",
+            "--fingers",
+            "0.0,0.0,0.2,0.0",
+            "--finger-radius",
+            "0.01",
+        ],
         "rectangle",
         "overlaps the object",
     );
@@ -278,11 +309,19 @@ fn bad_input_is_exit_2_with_one_line_and_no_file() {
     let shape = dir.join("shape.json");
     std::fs::write(&shape, r#"{"points": [[0,0],[1,0],[0,1]]}"#).unwrap();
     let s = shape.to_str().unwrap();
-    assert_bad(&["verify", "rectangle", "--plan", s], s, "not a caging.plan/1 plan");
+    assert_bad(
+        &["verify", "rectangle", "--plan", s],
+        s,
+        "not a caging.plan/1 plan",
+    );
     let junk = dir.join("junk.json");
     std::fs::write(&junk, "no json here").unwrap();
     let j = junk.to_str().unwrap();
-    assert_bad(&["verify", "rectangle", "--plan", j], j, "not a caging.plan/1 plan");
+    assert_bad(
+        &["verify", "rectangle", "--plan", j],
+        j,
+        "not a caging.plan/1 plan",
+    );
     // Odd coordinate count, --omega without a plan.
     assert_bad(
         &["verify", "rectangle", "--fingers", "0.2,0.0,0.1"],
@@ -290,7 +329,14 @@ fn bad_input_is_exit_2_with_one_line_and_no_file() {
         "x,y pairs",
     );
     assert_bad(
-        &["verify", "rectangle", "--fingers", "0.2,0,-0.2,0", "--omega", "0.5"],
+        &[
+            "verify",
+            "rectangle",
+            "--fingers",
+            "0.2,0,-0.2,0",
+            "--omega",
+            "0.5",
+        ],
         "--omega",
         "plan",
     );

@@ -59,14 +59,14 @@ pub struct PlanFlags {
 
 /// Reads a `PlanParams` JSON file; a bad file is an input error naming it.
 pub fn read_params(path: &Path) -> Result<PlanParams, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("{}: cannot read the parameters: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| {
+    let text = std::fs::read_to_string(path).map_err(|e| {
         CliError::input(format!(
-            "{}: not a PlanParams JSON: {e}",
+            "{}: cannot read the parameters: {e}",
             path.display()
         ))
-    })
+    })?;
+    serde_json::from_str(&text)
+        .map_err(|e| CliError::input(format!("{}: not a PlanParams JSON: {e}", path.display())))
 }
 
 impl PlanFlags {

@@ -43,7 +43,6 @@ pub struct ResolutionArgs {
     pub save: Option<PathBuf>,
 }
 
-
 fn resolution_text(shape: &Shape, rows: &[ResolutionRow], params: &ResolutionParams) -> String {
     let per_cm = shape.units().per_cm().unwrap_or(1.0);
     let outer = shape.outer_polygon(8);
@@ -116,7 +115,8 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
     let Some(per_cm) = shape.units().per_cm() else {
         return Err(CliError::input(format!(
             "{}: the resolution experiment needs metric units (m, cm, mm), not {:?}",
-            a.shape, shape.units()
+            a.shape,
+            shape.units()
         )));
     };
     if a.trials == 0 || a.px_per_cm.is_empty() {

@@ -5,9 +5,9 @@ use super::common::save_json;
 use super::replay::replay_error;
 use super::{CliError, CliResult, EXIT_OK};
 use caging_planner::input::Shape;
+use caging_planner::replay::experiment::{table2, Table2Params, Table2Row, PAPER_TABLE2};
 use caging_planner::replay::{default_threads, parallel_map};
 use caging_planner::Vec2;
-use caging_planner::replay::experiment::{table2, Table2Params, Table2Row, PAPER_TABLE2};
 use clap::Args;
 use serde_json::{json, Value};
 use std::io::Write;
@@ -33,7 +33,6 @@ pub struct Table2Args {
     #[arg(long, value_name = "FILE.json")]
     pub save: Option<PathBuf>,
 }
-
 
 fn omega_label(w: f64) -> String {
     let inv = 1.0 / w;
@@ -71,44 +70,48 @@ pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliErro
     };
     let vp = VerifyParams::default();
     let jobs: Vec<Shape> = caging_planner::replay::experiment::table2_targets();
-    let rows = parallel_map(jobs.len(), params.threads, |t| -> Result<Certified, CliError> {
-        let shape = &jobs[t];
-        let report = caging_planner::plan::plan(shape, &plan_params)
-            .map_err(|e| CliError::failure(format!("{}: {e}", shape.name())))?;
-        let verified = verify_plan(&report, &vp, &mut ())
-            .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
-        let plan = report
-            .plan()
-            .ok_or_else(|| CliError::failure(format!("{}: no plan", shape.name())))?;
-        let object = TrueObject::new(shape);
-        let mut verdicts = Vec::new();
-        for &w in &params.omegas {
-            let fingers: Vec<Vec2> = plan
-                .fingers
-                .iter()
-                .map(|f| f.position + f.normal * (w * plan.margin))
-                .collect();
-            let input = VerifyInput {
-                object: &object,
-                fingers: &fingers,
-                normals: None,
-                finger_radius: plan_params.finger_radius,
-                pose: Pose::default(),
-                b: None,
-            };
-            let r = verify_report(&input, &vp, &mut ())
+    let rows = parallel_map(
+        jobs.len(),
+        params.threads,
+        |t| -> Result<Certified, CliError> {
+            let shape = &jobs[t];
+            let report = caging_planner::plan::plan(shape, &plan_params)
+                .map_err(|e| CliError::failure(format!("{}: {e}", shape.name())))?;
+            let verified = verify_plan(&report, &vp, &mut ())
                 .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
-            verdicts.push(r.json.verdict);
-        }
-        let j = verified.map(|v| v.json);
-        Ok(Certified {
-            target: shape.name().to_string(),
-            verdicts,
-            omega_star: j.as_ref().and_then(|j| j.omega_star),
-            d_star: j.as_ref().and_then(|j| j.d_star),
-            d_t: j.as_ref().and_then(|j| j.d_t),
-        })
-    });
+            let plan = report
+                .plan()
+                .ok_or_else(|| CliError::failure(format!("{}: no plan", shape.name())))?;
+            let object = TrueObject::new(shape);
+            let mut verdicts = Vec::new();
+            for &w in &params.omegas {
+                let fingers: Vec<Vec2> = plan
+                    .fingers
+                    .iter()
+                    .map(|f| f.position + f.normal * (w * plan.margin))
+                    .collect();
+                let input = VerifyInput {
+                    object: &object,
+                    fingers: &fingers,
+                    normals: None,
+                    finger_radius: plan_params.finger_radius,
+                    pose: Pose::default(),
+                    b: None,
+                };
+                let r = verify_report(&input, &vp, &mut ())
+                    .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
+                verdicts.push(r.json.verdict);
+            }
+            let j = verified.map(|v| v.json);
+            Ok(Certified {
+                target: shape.name().to_string(),
+                verdicts,
+                omega_star: j.as_ref().and_then(|j| j.omega_star),
+                d_star: j.as_ref().and_then(|j| j.d_star),
+                d_t: j.as_ref().and_then(|j| j.d_t),
+            })
+        },
+    );
     rows.into_iter().collect()
 }
 

@@ -3,8 +3,8 @@
 
 use super::common::{load_shape_arg, plan_error, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_OK};
-use caging_planner::plan::plan_with_recorder;
 use crate::viewer::{screenshot, ScreenshotRequest, ShapeSource, ViewStage};
+use caging_planner::plan::plan_with_recorder;
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;

@@ -1,13 +1,13 @@
 //! The eframe app: owns the persisted [`Settings`], the runtime [`Session`] and handles (job,
 //! dialogs), draws the panels and applies their [`Command`]s after the frame.
 
+use super::analysis::{analyse, analyse_cancellable, is_quick, Analysis};
 use super::canvas::CanvasView;
 use super::export::{self, ExportKind};
 use super::file_dialog::FileDialog;
 use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
 use super::replay::{self, ReplayRun};
-use super::analysis::{analyse, analyse_cancellable, is_quick, Analysis};
 use super::session::{Session, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
@@ -506,11 +506,9 @@ impl ViewerApp {
                 Some(a) => export::export_plan_json(&a.report, &path),
                 None => Err("there is no plan to export".into()),
             },
-            ExportKind::Recording => export::export_recording(
-                &self.session.shape,
-                &self.settings.params.clone(),
-                &path,
-            ),
+            ExportKind::Recording => {
+                export::export_recording(&self.session.shape, &self.settings.params.clone(), &path)
+            }
             ExportKind::CanvasPng => return self.export_png(path, ctx),
         };
         match result {
@@ -542,11 +540,7 @@ impl ViewerApp {
             self.session.shape.name(),
             std::process::id()
         ));
-        match export::export_recording(
-            &self.session.shape,
-            &self.settings.params.clone(),
-            &path,
-        ) {
+        match export::export_recording(&self.session.shape, &self.settings.params.clone(), &path) {
             Ok(()) => match std::process::Command::new(&rerun).arg(&path).spawn() {
                 Ok(_) => self.info(format!("opened {} in Rerun", path.display())),
                 Err(e) => self.error(format!("could not start {}: {e}", rerun.display())),

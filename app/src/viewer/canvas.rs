@@ -339,7 +339,11 @@ pub fn paint(
         .as_ref()
         .and_then(|r| r.as_ref().ok())
         .filter(|_| stage == ViewStage::Replay);
-    if let Some(c) = r.concave.as_ref().filter(|_| on(layers.hull, ViewStage::Hull)) {
+    if let Some(c) = r
+        .concave
+        .as_ref()
+        .filter(|_| on(layers.hull, ViewStage::Hull))
+    {
         super::concave::paint_pockets(painter, t, c);
     }
     if stage == ViewStage::Verify {
@@ -587,7 +591,10 @@ fn paint_verify(painter: &Painter, t: &ToScreen, session: &Session) {
         return;
     };
     let c = Vec2::new(run.json.reference_point[0], run.json.reference_point[1]);
-    if let Some(s) = run.slices.get(session.verify_slice.min(run.slices.len().saturating_sub(1))) {
+    if let Some(s) = run
+        .slices
+        .get(session.verify_slice.min(run.slices.len().saturating_sub(1)))
+    {
         for (i, rings) in s.obstacles.iter().enumerate() {
             let color = palette::finger_color(i).gamma_multiply(0.7);
             for ring in rings {
@@ -597,7 +604,11 @@ fn paint_verify(painter: &Painter, t: &ToScreen, session: &Session) {
         }
         for ring in s.start_cell.iter().flatten() {
             let pts: Vec<Vec2> = ring.iter().map(|p| p + c).collect();
-            painter.add(closed(t, &pts, Stroke::new(2.0, Color32::from_rgb(60, 200, 110))));
+            painter.add(closed(
+                t,
+                &pts,
+                Stroke::new(2.0, Color32::from_rgb(60, 200, 110)),
+            ));
         }
         painter.circle_filled(t.to_screen(c), 3.0, Color32::from_rgb(60, 200, 110));
     }
@@ -606,9 +617,16 @@ fn paint_verify(painter: &Painter, t: &ToScreen, session: &Session) {
             .iter()
             .map(|p| t.to_screen(Vec2::new(p[0], p[1]) + c))
             .collect();
-        painter.add(Shape::line(track, Stroke::new(1.5, Color32::from_rgb(220, 60, 60))));
+        painter.add(Shape::line(
+            track,
+            Stroke::new(1.5, Color32::from_rgb(220, 60, 60)),
+        ));
         if let Some(o) = run.outline_along_path(session.verify_progress) {
-            painter.add(closed(t, &o, Stroke::new(2.5, Color32::from_rgb(255, 120, 200))));
+            painter.add(closed(
+                t,
+                &o,
+                Stroke::new(2.5, Color32::from_rgb(255, 120, 200)),
+            ));
         }
     }
 }

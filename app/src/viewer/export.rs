@@ -4,8 +4,8 @@
 
 use caging_planner::input::Shape;
 use caging_planner::plan::{plan_with_recorder, PlanParams, PlanReport};
-use caging_planner::rrd::RrdRecorder;
 use caging_planner::report::plan_json;
+use caging_planner::rrd::RrdRecorder;
 use std::path::{Path, PathBuf};
 
 /// What to export.

@@ -504,14 +504,21 @@ fn verify_panel(
 ) {
     ui.strong("Certified SE(2) verifier (the true object, translations and rotations)");
     if ui
-        .add_enabled(!busy && session.fingers.is_some(), egui::Button::new("Verify again"))
+        .add_enabled(
+            !busy && session.fingers.is_some(),
+            egui::Button::new("Verify again"),
+        )
         .clicked()
     {
         commands.push(Command::RunVerify);
     }
     match &session.verify {
         None => {
-            ui.label(if busy { "verifying…" } else { "not verified yet" });
+            ui.label(if busy {
+                "verifying…"
+            } else {
+                "not verified yet"
+            });
         }
         Some(Err(e)) => {
             ui.colored_label(palette::LIMITING, format!("Verification failed: {e}"));

@@ -38,8 +38,8 @@ pub mod session;
 pub mod state;
 pub mod stepper;
 pub mod teaching;
-pub mod view3d;
 pub mod verify;
+pub mod view3d;
 pub mod worker;
 
 pub use app::ViewerApp;

@@ -117,7 +117,8 @@ pub fn run(task: &VerifyTask) -> Result<VerifyRun, String> {
     let m = report.json.slices.clamp(1, MAX_SLIDER_SLICES);
     let mut slices = Vec::new();
     if report.json.verdict != "collides" {
-        let mut v = Verifier::new(&object, task.finger_radius, &params).map_err(|e| e.to_string())?;
+        let mut v =
+            Verifier::new(&object, task.finger_radius, &params).map_err(|e| e.to_string())?;
         for k in 0..m {
             slices.push(
                 v.slice_view(&task.fingers, Pose::default(), k, m)

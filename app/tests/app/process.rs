@@ -147,20 +147,42 @@ fn view_takes_the_plan_flags_and_saves_the_plan_it_shows() {
         let out = run_process(&args, &gl);
         assert_eq!(out.code, 0, "{args:?}: {}", out.stderr);
         let img = image::open(&png).expect("a PNG");
-        assert!(img.width() >= 640 && img.height() >= 400, "{}x{}", img.width(), img.height());
+        assert!(
+            img.width() >= 640 && img.height() >= 400,
+            "{}x{}",
+            img.width(),
+            img.height()
+        );
         Recording::read(&rrd).expect("a recording")
     };
     let ga = shot("ga", &["--solver", "ga", "--seed", "3"]);
-    assert!(ga.entities().contains("search/best_margin"), "GA generations");
+    assert!(
+        ga.entities().contains("search/best_margin"),
+        "GA generations"
+    );
     let exact = shot("exact", &[]);
     assert!(exact.entities().contains("plan/fingers"));
-    assert!(!exact.entities().contains("search/best_margin"), "no GA by default");
+    assert!(
+        !exact.entities().contains("search/best_margin"),
+        "no GA by default"
+    );
     let files = dir.files();
-    assert_eq!(files, ["exact.png", "exact.rrd", "ga.png", "ga.rrd"], "no temporary files");
+    assert_eq!(
+        files,
+        ["exact.png", "exact.rrd", "ga.png", "ga.rrd"],
+        "no temporary files"
+    );
     // Bad parameters: exit 2, nothing written.
     let png = dir.join("bad.png");
     let out = run_process(
-        &["view", "polygon", "--pivots", "1", "--screenshot", png.to_str().unwrap()],
+        &[
+            "view",
+            "polygon",
+            "--pivots",
+            "1",
+            "--screenshot",
+            png.to_str().unwrap(),
+        ],
         &gl,
     );
     assert_eq!(out.code, 2, "{}", out.stderr);

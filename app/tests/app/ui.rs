@@ -121,7 +121,10 @@ fn verify_stage_certifies_in_the_background_and_names_its_model() {
     let mut h = harness(ViewStage::Verify, false);
     let start = std::time::Instant::now();
     while h.state().busy() || h.state().session.verify.is_none() {
-        assert!(start.elapsed().as_secs() < 300, "verification did not finish");
+        assert!(
+            start.elapsed().as_secs() < 300,
+            "verification did not finish"
+        );
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.step();
     }
@@ -239,7 +242,10 @@ fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
     // Esc stopped the planner itself: the endless search's thread returns.
     let start = std::time::Instant::now();
     while h.state().cancelled_plan_stopped() != Some(true) {
-        assert!(start.elapsed().as_secs() < 120, "the cancelled GA kept running");
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the cancelled GA kept running"
+        );
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
     // Re-plan with the default GA and wait: the GA's generations arrive.
@@ -287,7 +293,11 @@ fn clicking_a_candidate_row_shows_that_set() {
 fn the_file_dialog_opens_a_typed_path() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/rectangle.json");
-    assert!(path.exists(), "{}: the asset is in the repository", path.display());
+    assert!(
+        path.exists(),
+        "{}: the asset is in the repository",
+        path.display()
+    );
     let mut h = harness(ViewStage::Plan, false);
     h.get_by_label("Open file…").click();
     h.run_steps(4); // a new window is laid out invisibly on its first frame
@@ -468,7 +478,10 @@ fn snapshot_verify() {
     let mut h = harness(ViewStage::Verify, true);
     let start = std::time::Instant::now();
     while h.state().busy() || h.state().session.verify.is_none() {
-        assert!(start.elapsed().as_secs() < 300, "verification did not finish");
+        assert!(
+            start.elapsed().as_secs() < 300,
+            "verification did not finish"
+        );
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.step();
     }

@@ -159,7 +159,11 @@ pub fn pocket_candidates(
 
 /// Re-searches the hull plan `hull` (fingers CCW) on the pockets and certifies on the true
 /// object at the planned pose.
-pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &ConcaveParams) -> Research {
+pub fn research(
+    ctx: &mut Context<'_, '_>,
+    hull: &[HullFinger],
+    params: &ConcaveParams,
+) -> Research {
     let ring = &ctx.cloud.points;
     let mut fingers: Vec<ResearchedFinger> = hull
         .iter()
@@ -188,13 +192,19 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
             }
         })
         .collect();
-    let air: Vec<usize> = (0..fingers.len()).filter(|&k| !fingers[k].on_object).collect();
+    let air: Vec<usize> = (0..fingers.len())
+        .filter(|&k| !fingers[k].on_object)
+        .collect();
     // Air fingers that can move (their pocket has candidates), sorted so that fingers sharing a
     // pocket follow its stretch (by where their contact projects on the bridge).
     let mut movable: Vec<usize> = air
         .iter()
         .copied()
-        .filter(|&k| fingers[k].pocket.is_some_and(|p| !ctx.candidates[p].is_empty()))
+        .filter(|&k| {
+            fingers[k]
+                .pocket
+                .is_some_and(|p| !ctx.candidates[p].is_empty())
+        })
         .collect();
     let along = |k: usize| {
         let p = fingers[k].pocket.expect("movable fingers have a pocket");
@@ -232,7 +242,8 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
     'enumerate: loop {
         let choice: Vec<usize> = digits.iter().zip(&lists).map(|(&d, l)| l[d]).collect();
         let ordered = (1..movable.len()).all(|j| {
-            fingers[movable[j]].pocket != fingers[movable[j - 1]].pocket || choice[j] > choice[j - 1]
+            fingers[movable[j]].pocket != fingers[movable[j - 1]].pocket
+                || choice[j] > choice[j - 1]
         });
         if ordered {
             combinations += 1;
@@ -288,9 +299,7 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
                 slices = v.slices;
                 break;
             }
-            Ok(v) if matches!(v.verdict, Verdict::Undecided { .. }) => {
-                undecided.push((s, choice))
-            }
+            Ok(v) if matches!(v.verdict, Verdict::Undecided { .. }) => undecided.push((s, choice)),
             _ => {}
         }
     }
@@ -338,7 +347,10 @@ pub fn research(ctx: &mut Context<'_, '_>, hull: &[HullFinger], params: &Concave
                 format!(
                     "finger{} {} touch{} air",
                     if air.len() == 1 { "" } else { "s" },
-                    air.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", "),
+                    air.iter()
+                        .map(|k| k.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     if air.len() == 1 { "es" } else { "" }
                 )
             };

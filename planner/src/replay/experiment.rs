@@ -14,8 +14,7 @@
 use super::render::rasterise;
 use super::{
     parallel_map, replay_setup, trial_seed, FingerTarget, ReplayError, ReplayOutcome, ReplayParams,
-    ReplayProblem,
-    ReplaySetup,
+    ReplayProblem, ReplaySetup,
 };
 use crate::input::mask::{shape_from_mask, MaskParams};
 use crate::input::{builtin, Shape};

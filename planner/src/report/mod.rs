@@ -13,4 +13,6 @@ pub use depth::{depth_plan_json, DepthJson, DepthPlanJson};
 pub use json::{plan_json, PlanJson, PLAN_SCHEMA};
 pub use plan3d::{plan3d_json, plan3d_table, Plan3dJson, PLAN3D_SCHEMA};
 pub use text::{plan_table, summary_markdown};
-pub use verify::{radial_normals, verify_plan, verify_report, VerifyInput, VerifyJson, VerifyReport};
+pub use verify::{
+    radial_normals, verify_plan, verify_report, VerifyInput, VerifyJson, VerifyReport,
+};

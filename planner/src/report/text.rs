@@ -50,7 +50,11 @@ pub fn summary_markdown(r: &PlanReport) -> String {
         PlanOutcome::NoCage { reason, .. } => s.push_str(&format!("\n**No cage**: {reason}\n")),
     }
     if let Some(c) = &r.concave {
-        s.push_str(&format!("\n**Concave target** ({} pockets): {}\n", c.pockets.len(), c.note));
+        s.push_str(&format!(
+            "\n**Concave target** ({} pockets): {}\n",
+            c.pockets.len(),
+            c.note
+        ));
         s.push_str(&concave_margins(r, c));
         s.push_str("\n(`*` re-searched into a pocket, `!` touches air)\n");
     }

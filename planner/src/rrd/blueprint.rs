@@ -13,11 +13,11 @@
 //!   selection panels start collapsed so the scene has the room.
 
 use super::layout;
+use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
     Spatial2DView, TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
-use rerun::blueprint::components::PanelState;
 
 /// What a recording holds, as far as its layout is concerned.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -67,8 +67,13 @@ pub fn default_blueprint(contents: Contents) -> Blueprint {
                 format!("+ /{}", layout::SEARCH_BEST_SCATTER),
             ])
             .with_visible(false);
-        Vertical::new([ContainerLike::from(history), series.into(), summary.into(), log.into()])
-            .with_row_shares([0.35, 0.0, 0.4, 0.25])
+        Vertical::new([
+            ContainerLike::from(history),
+            series.into(),
+            summary.into(),
+            log.into(),
+        ])
+        .with_row_shares([0.35, 0.0, 0.4, 0.25])
     } else {
         Vertical::new([ContainerLike::from(summary), log.into()]).with_row_shares([0.6, 0.4])
     };
@@ -78,7 +83,8 @@ pub fn default_blueprint(contents: Contents) -> Blueprint {
         layout::STAGE
     };
     Blueprint::new(
-        Horizontal::new([ContainerLike::from(scene), right.into()]).with_column_shares([0.62, 0.38]),
+        Horizontal::new([ContainerLike::from(scene), right.into()])
+            .with_column_shares([0.62, 0.38]),
     )
     .with_time_panel(TimePanel::new().with_timeline(timeline))
     .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))

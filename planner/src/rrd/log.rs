@@ -533,7 +533,10 @@ fn mean_spacing(points: &[Vec2]) -> f64 {
     if n < 2 {
         return 0.0;
     }
-    (0..n).map(|i| (points[(i + 1) % n] - points[i]).norm()).sum::<f64>() / n as f64
+    (0..n)
+        .map(|i| (points[(i + 1) % n] - points[i]).norm())
+        .sum::<f64>()
+        / n as f64
 }
 
 fn bbox_diagonal(points: &[Vec2]) -> f64 {

@@ -86,8 +86,8 @@ impl Logger {
                 &LineStrips2D::new([track]).with_colors([PATH_COLOR]),
             );
         }
-        let line = VerifyJson::of(v, e.fingers, e.finger_radius, e.start, e.margins, 0.0)
-            .summary_line();
+        let line =
+            VerifyJson::of(v, e.fingers, e.finger_radius, e.start, e.margins, 0.0).summary_line();
         let level = if v.verdict.is_caged() { "INFO" } else { "WARN" };
         self.emit(
             L::VERIFY_VERDICT,

@@ -21,9 +21,9 @@
 pub use super::ga_run::SpatialGaRun;
 use super::margin::{Score, SpatialProblem};
 use super::search::SpatialSearch;
-use crate::search::SearchObserver;
 use crate::rng::Rng;
 use crate::search::ga::{Phase, Termination};
+use crate::search::SearchObserver;
 use crate::search::{MaxMargin, MinScatter};
 use serde::{Deserialize, Serialize};
 

@@ -3,9 +3,9 @@
 
 use super::ga::{ranks_above, SpatialGaOutcome, SpatialGaParams, SpatialGaSnapshot};
 use super::margin::{Score, SpatialProblem};
-use crate::search::SearchObserver;
 use crate::rng::Rng;
 use crate::search::ga::{GenerationReport, Phase, Termination};
+use crate::search::SearchObserver;
 use std::collections::HashMap;
 
 /// A running GA phase over one problem.

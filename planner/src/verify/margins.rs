@@ -186,37 +186,35 @@ fn bisect(
     // known not to escape (certified caged).
     let escapes =
         |v: &mut Verifier<'_>, d| holds(v, pushed, start, translational, Claim::Escapes, d);
-    let escape_boundary = |v: &mut Verifier<'_>,
-                           lo0: f64,
-                           e0: f64|
-     -> Result<(Option<f64>, usize), VerifyError> {
-        let mut lo = lo0;
-        let mut e = e0;
-        let mut n = 0;
-        let mut found = false;
-        for _ in 0..MAX_DOUBLINGS {
-            n += 1;
-            if escapes(v, e)? {
-                found = true;
-                break;
+    let escape_boundary =
+        |v: &mut Verifier<'_>, lo0: f64, e0: f64| -> Result<(Option<f64>, usize), VerifyError> {
+            let mut lo = lo0;
+            let mut e = e0;
+            let mut n = 0;
+            let mut found = false;
+            for _ in 0..MAX_DOUBLINGS {
+                n += 1;
+                if escapes(v, e)? {
+                    found = true;
+                    break;
+                }
+                lo = e;
+                e += (e - lo0).max(tol) * 2.0;
             }
-            lo = e;
-            e += (e - lo0).max(tol) * 2.0;
-        }
-        if !found {
-            return Ok((None, n));
-        }
-        while e - lo > tol && steps_so_far + n < budget {
-            let mid = 0.5 * (lo + e);
-            n += 1;
-            if escapes(v, mid)? {
-                e = mid;
-            } else {
-                lo = mid;
+            if !found {
+                return Ok((None, n));
             }
-        }
-        Ok((Some(e), n))
-    };
+            while e - lo > tol && steps_so_far + n < budget {
+                let mid = 0.5 * (lo + e);
+                n += 1;
+                if escapes(v, mid)? {
+                    e = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            Ok((Some(e), n))
+        };
     // Both orders run the same steps: the result does not depend on the threads.
     let ((caged_at, _, n3), (escape_at, n4)) = match second {
         Some(w) => {

@@ -183,12 +183,19 @@ fn compare(r: &PlanReport, g: &Value, what: &str) {
     // convex target has no concave stage at all.
     let (hull_attempts, hull_outcome) = match &r.concave {
         Some(c) => {
-            assert!(!r.convexified.convex, "{what}: concave stage on a convex target");
+            assert!(
+                !r.convexified.convex,
+                "{what}: concave stage on a convex target"
+            );
             (&c.hull_attempts, &c.hull_outcome)
         }
         None => {
             assert!(
-                r.convexified.convex || matches!(r.shape.outline(), caging_planner::input::Outline::Circle { .. }),
+                r.convexified.convex
+                    || matches!(
+                        r.shape.outline(),
+                        caging_planner::input::Outline::Circle { .. }
+                    ),
                 "{what}: concave target without a concave stage"
             );
             (&r.attempts, &r.outcome)
