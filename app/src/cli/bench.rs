@@ -7,7 +7,7 @@
 //! it first reached its best. The summary gives medians and the share of shapes where the GA
 //! reached ≥ 99 % of the exact `gmax` at the largest finger count.
 
-use super::common::{save_json, PlanFlags};
+use super::common::{emit_report, PlanFlags};
 use super::{CliError, CliResult, EXIT_FAILURE, EXIT_OK};
 use caging_planner::cspace::PairTable;
 use caging_planner::etplanning::{et_planning, EtParams, Selection};
@@ -426,15 +426,9 @@ pub fn run(args: BenchArgs, out: &mut dyn Write, err: &mut dyn Write) -> CliResu
     let benched = bench_files(&files, &params, &args, err);
     let summary = summarise(&benched, &params, &args.fingers);
     let doc = bench_json(&benched, &summary);
-    if let Some(path) = &args.save {
-        save_json(path, &doc)?;
-    }
-    if args.json {
-        let text = serde_json::to_string_pretty(&doc).map_err(CliError::failure)?;
-        writeln!(out, "{text}")?;
-    } else {
-        write_table(out, &benched, &summary, params.pivots)?;
-    }
+    emit_report(&doc, args.save.as_deref(), args.json, out, |o| {
+        write_table(o, &benched, &summary, params.pivots)
+    })?;
     Ok(if summary.compared > summary.agree {
         EXIT_FAILURE
     } else {

@@ -173,9 +173,30 @@ pub fn with_recorder<T>(
     }
 }
 
+/// The output of a report subcommand (`bench`, `table2`, `resolution`): `doc` saved to `save`
+/// when given, then printed as JSON with `json`, otherwise as the table `table` writes.
+pub fn emit_report(
+    doc: &serde_json::Value,
+    save: Option<&Path>,
+    json: bool,
+    out: &mut dyn std::io::Write,
+    table: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    if let Some(path) = save {
+        save_json(path, doc)?;
+    }
+    if json {
+        let text = serde_json::to_string_pretty(doc).map_err(CliError::failure)?;
+        writeln!(out, "{text}")?;
+    } else {
+        table(out)?;
+    }
+    Ok(())
+}
+
 /// `--save FILE` of the report subcommands (`bench`, `table2`, `resolution`): the JSON document
 /// `--json` prints, written atomically (a temporary file renamed into place when complete).
-pub fn save_json(path: &Path, value: &serde_json::Value) -> Result<(), CliError> {
+fn save_json(path: &Path, value: &serde_json::Value) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(CliError::failure)?;
     crate::viewer::export::write_atomic(path, format!("{text}\n").as_bytes())
         .map_err(CliError::failure)

@@ -1,7 +1,7 @@
 //! `caging resolution` (issue 5): plan from masks rendered at several resolutions, replay on
 //! the true outline.
 
-use super::common::{load_shape_arg, save_json};
+use super::common::{emit_report, load_shape_arg};
 use super::replay::replay_error;
 use super::{CliError, CliResult, EXIT_OK};
 use caging_planner::input::Shape;
@@ -145,17 +145,8 @@ pub fn run_resolution(a: ResolutionArgs, out: &mut dyn Write, err: &mut dyn Writ
         t.elapsed().as_secs_f64()
     )?;
     let doc = resolution_json(&shape, a.omega, &rows);
-    if let Some(path) = &a.save {
-        save_json(path, &doc)?;
-    }
-    if a.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
-        )?;
-    } else {
-        write!(out, "{}", resolution_text(&shape, &rows, &params))?;
-    }
+    emit_report(&doc, a.save.as_deref(), a.json, out, |o| {
+        write!(o, "{}", resolution_text(&shape, &rows, &params))
+    })?;
     Ok(EXIT_OK)
 }

@@ -1,7 +1,7 @@
 //! `caging table2` (issue 5): the paper's Table 2, pass/fail per target and ω, replayed in
 //! rapier beside the paper's verdicts.
 
-use super::common::save_json;
+use super::common::emit_report;
 use super::replay::replay_error;
 use super::{CliError, CliResult, EXIT_OK};
 use caging_planner::input::Shape;
@@ -222,17 +222,8 @@ pub fn run_table2(a: Table2Args, out: &mut dyn Write, err: &mut dyn Write) -> Cl
         params.threads
     )?;
     let doc = table2_json(&rows, &certified);
-    if let Some(path) = &a.save {
-        save_json(path, &doc)?;
-    }
-    if a.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&doc).map_err(CliError::failure)?
-        )?;
-    } else {
-        write!(out, "{}", table2_text(&rows, &params, &certified))?;
-    }
+    emit_report(&doc, a.save.as_deref(), a.json, out, |o| {
+        write!(o, "{}", table2_text(&rows, &params, &certified))
+    })?;
     Ok(EXIT_OK)
 }
