@@ -9,6 +9,9 @@ use crate::margin::ScatterKind;
 use crate::params::{PlanParams, MAX_FINGERS, MIN_FINGERS, MIN_PIVOTS};
 use crate::search::ga::params::MIN_POPULATION;
 use crate::search::SolverKind;
+use crate::spatial::etplanning::{SpatialParams, SPATIAL_FINGERS, SPATIAL_PIVOTS};
+use crate::spatial::ga::SPATIAL_MIN_POPULATION;
+use crate::spatial::search::SpatialSolver;
 use crate::tau::TauRule;
 
 /// A value to edit, borrowed mutably, with the range validation accepts.
@@ -103,6 +106,25 @@ impl Choice for SolverKind {
         if let Some(k) = self.options().get(index).and_then(|n| SolverKind::parse(n)) {
             *self = k;
         }
+    }
+}
+
+impl Choice for SpatialSolver {
+    fn options(&self) -> &'static [&'static str] {
+        &["auto", "exhaustive", "ga"]
+    }
+    fn selected(&self) -> usize {
+        self.options()
+            .iter()
+            .position(|o| *o == self.name())
+            .unwrap_or(0)
+    }
+    fn select(&mut self, index: usize) {
+        *self = match index {
+            1 => SpatialSolver::Exhaustive,
+            2 => SpatialSolver::Ga,
+            _ => SpatialSolver::Auto,
+        };
     }
 }
 
@@ -351,6 +373,143 @@ impl PlanParams {
     }
 }
 
+impl SpatialParams {
+    /// Every tunable of a 3D plan, in display order, with the range
+    /// [`SpatialParams::problems`] accepts (the 3D panel of the viewer is generated from it).
+    /// Only the relative τ rule applies in 3D, so its numbers are listed without a choice.
+    pub fn tunables(&mut self) -> Vec<Tunable<'_>> {
+        let fingers = (*SPATIAL_FINGERS.start(), *SPATIAL_FINGERS.end());
+        let unit = (0.0, 1.0);
+        let population = self.ga.population;
+        let mut t = vec![
+            count(
+                "plan",
+                "pivots",
+                "pivot count N on the hull's surface",
+                &mut self.pivots.count,
+                (*SPATIAL_PIVOTS.start(), *SPATIAL_PIVOTS.end()),
+            ),
+            count(
+                "plan",
+                "candidates_per_pivot",
+                "area-weighted candidates per pivot before the farthest-point choice",
+                &mut self.pivots.candidates_per_pivot,
+                (1, usize::MAX),
+            ),
+            count(
+                "plan",
+                "min_fingers",
+                "first finger count tried",
+                &mut self.min_fingers,
+                fingers,
+            ),
+            count(
+                "plan",
+                "max_fingers",
+                "last finger count tried",
+                &mut self.max_fingers,
+                fingers,
+            ),
+            Tunable {
+                group: "plan",
+                name: "solver",
+                doc: "search over finger sets (auto: exhaustive up to 200,000 sets per finger count, GA beyond)",
+                value: TunableValue::Choice(&mut self.solver),
+            },
+            real(
+                "plan",
+                "finger_radius",
+                "finger sphere radius r, mesh units",
+                &mut self.finger_radius,
+                (0.0, f64::INFINITY),
+            ),
+            Tunable {
+                group: "plan",
+                name: "seed",
+                doc: "seed of the pivot sampling and of the GA",
+                value: TunableValue::Seed(&mut self.seed),
+            },
+        ];
+        if let TauRule::Relative { .. } = self.tau {
+            tau_tunables(&mut self.tau, &mut t);
+        }
+        let g = &mut self.ga;
+        t.extend([
+            count(
+                "GA",
+                "population",
+                "genomes per generation",
+                &mut g.population,
+                (SPATIAL_MIN_POPULATION, usize::MAX),
+            ),
+            count(
+                "GA",
+                "generations",
+                "most generations per phase",
+                &mut g.generations,
+                (1, usize::MAX),
+            ),
+            count(
+                "GA",
+                "stagnation",
+                "generations without improvement before a phase stops",
+                &mut g.stagnation,
+                (0, usize::MAX),
+            ),
+            real(
+                "GA",
+                "crossover_rate",
+                "probability a child is a crossover",
+                &mut g.crossover_rate,
+                unit,
+            ),
+            real(
+                "GA",
+                "mutation_rate",
+                "probability each gene mutates",
+                &mut g.mutation_rate,
+                unit,
+            ),
+            real(
+                "GA",
+                "jump_rate",
+                "probability a mutation jumps anywhere",
+                &mut g.jump_rate,
+                unit,
+            ),
+            count(
+                "GA",
+                "tournament",
+                "tournament size",
+                &mut g.tournament,
+                (1, usize::MAX),
+            ),
+            count(
+                "GA",
+                "elitism",
+                "elites kept and improved by local search (below the population)",
+                &mut g.elitism,
+                (0, population.saturating_sub(1)),
+            ),
+            count(
+                "GA",
+                "neighbours",
+                "near pivots a local move or mutation may go to",
+                &mut g.neighbours,
+                (1, usize::MAX),
+            ),
+            count(
+                "GA",
+                "local_search",
+                "local-search passes per generation (0: plain GA)",
+                &mut g.local_search,
+                (0, usize::MAX),
+            ),
+        ]);
+        t
+    }
+}
+
 fn tau_tunables<'a>(tau: &'a mut TauRule, t: &mut Vec<Tunable<'a>>) {
     // The rule's own numbers are listed after the choice; switching the rule changes them, so
     // the choice is a separate pass in the UI (`Tunable` borrows are exclusive).
@@ -416,6 +575,59 @@ mod tests {
         let mut under = PlanParams::default();
         under.ga.population = MIN_POPULATION - 1;
         assert!(!under.problems().is_empty());
+    }
+
+    /// The 3D tunables: defaults inside their ranges, and the ranges are the limits of
+    /// [`SpatialParams::problems`]: a count one below its minimum (or above a finite maximum)
+    /// fails validation, the limit itself passes.
+    #[test]
+    fn spatial_tunables_are_the_validation_limits() {
+        fn set(q: &mut SpatialParams, name: &str, v: usize) {
+            for t in q.tunables() {
+                if let (true, TunableValue::Count { value, .. }) = (t.name == name, t.value) {
+                    *value = v;
+                }
+            }
+        }
+        let mut p = SpatialParams::default();
+        let names: Vec<&str> = p.tunables().iter().map(|t| t.name).collect();
+        assert!(names.contains(&"pivots") && names.contains(&"alpha"));
+        assert!(names.contains(&"neighbours") && names.contains(&"solver"));
+        let mut limits = Vec::new();
+        for t in p.tunables() {
+            match t.value {
+                TunableValue::Count { value, min, max } => {
+                    assert!((min..=max).contains(value), "{}", t.name);
+                    limits.push((t.name, min, max));
+                }
+                TunableValue::Real { value, min, max } => {
+                    assert!(*value >= min && *value <= max, "{}", t.name)
+                }
+                _ => {}
+            }
+        }
+        // Four fingers at most, so that four pivots suffice.
+        let base = SpatialParams {
+            max_fingers: 4,
+            ..SpatialParams::default()
+        };
+        for (name, min, max) in limits {
+            let mut cases = vec![(min, true)];
+            if min > 0 {
+                cases.push((min - 1, false));
+            }
+            if max < usize::MAX {
+                cases.extend([(max, true), (max + 1, false)]);
+            }
+            for (v, ok) in cases {
+                let mut q = base.clone();
+                set(&mut q, name, v);
+                if name == "min_fingers" {
+                    q.max_fingers = q.max_fingers.max(v);
+                }
+                assert_eq!(q.problems().is_empty(), ok, "{name} = {v}: {:?}", q.problems());
+            }
+        }
     }
 
     #[test]

@@ -100,22 +100,8 @@ pub struct Plan3dArgs {
 impl Plan3dArgs {
     /// The planner parameters these flags describe.
     pub fn to_params(&self) -> Result<SpatialParams, CliError> {
-        let solver = match self.solver.as_str() {
-            "exhaustive" => SpatialSolver::Exhaustive,
-            "ga" => SpatialSolver::Ga,
-            "auto" => SpatialSolver::Auto,
-            other => {
-                return Err(CliError::input(format!(
-                    "--solver {other}: expected exhaustive, ga or auto in 3D"
-                )))
-            }
-        };
-        if self.tau_rule != "default" {
-            return Err(CliError::input(format!(
-                "--tau-rule {}: only `default` applies to 3D plans",
-                self.tau_rule
-            )));
-        }
+        let solver = parse_solver(&self.solver)?;
+        check_tau_rule(&self.tau_rule)?;
         let mut p = SpatialParams {
             pivots: PivotParams {
                 count: self.pivots,
@@ -179,24 +165,76 @@ pub fn run(argv: &[OsString], out: &mut dyn Write) -> CliResult {
     })
 }
 
-/// `caging view MESH`: plans with the 3D defaults and opens the 3D view (no `--screenshot`
-/// for 3D yet).
-pub fn view(shape: &str, screenshot: bool) -> CliResult {
-    if screenshot {
-        return Err(CliError::input(format!(
-            "{shape}: --screenshot is not available for 3D targets yet"
-        )));
+/// The 3D parameters `caging view MESH` takes from the planner's flags (`PlanFlags`, whose
+/// defaults are 2D): the 3D defaults, with the flags given applied; flags without a 3D meaning
+/// (`--params`, `--scatter`, `--px-per-unit`, a τ rule other than `default`, `--solver exact`)
+/// are bad input.
+pub fn params_from_flags(f: &super::common::PlanFlags) -> Result<SpatialParams, CliError> {
+    let not3d = |flag: &str| CliError::input(format!("{flag} does not apply to 3D targets"));
+    if f.params.is_some() {
+        return Err(not3d("--params"));
     }
-    let solid = load_solid_arg(shape)?;
-    let plan = plan_spatial(&solid, &SpatialParams::default(), &mut ())
-        .map_err(|e| plan3d_error(shape, &e))?;
-    crate::viewer::view3d::open(&solid, &plan).map_err(CliError::failure)?;
-    Ok(EXIT_OK)
+    if f.scatter.is_some() {
+        return Err(not3d("--scatter"));
+    }
+    if f.px_per_unit.is_some() {
+        return Err(not3d("--px-per-unit"));
+    }
+    let mut p = SpatialParams::default();
+    if let Some(n) = f.pivots {
+        p.pivots.count = n;
+    }
+    if let Some(n) = f.min_fingers {
+        p.min_fingers = n;
+    }
+    if let Some(n) = f.max_fingers {
+        p.max_fingers = n;
+    }
+    if let Some(s) = &f.solver {
+        p.solver = parse_solver(s)?;
+    }
+    if let Some(s) = f.seed {
+        p.seed = s;
+    }
+    if let Some(r) = f.finger_radius {
+        p.finger_radius = r;
+    }
+    if let Some(t) = &f.tau_rule {
+        check_tau_rule(t)?;
+    }
+    if let Some(n) = f.ga_population {
+        p.ga.population = n;
+    }
+    if let Some(n) = f.ga_generations {
+        p.ga.generations = n;
+    }
+    Ok(p)
+}
+
+fn parse_solver(s: &str) -> Result<SpatialSolver, CliError> {
+    match s {
+        "exhaustive" => Ok(SpatialSolver::Exhaustive),
+        "ga" => Ok(SpatialSolver::Ga),
+        "auto" => Ok(SpatialSolver::Auto),
+        other => Err(CliError::input(format!(
+            "--solver {other}: expected exhaustive, ga or auto in 3D"
+        ))),
+    }
+}
+
+fn check_tau_rule(t: &str) -> Result<(), CliError> {
+    if t == "default" {
+        Ok(())
+    } else {
+        Err(CliError::input(format!(
+            "--tau-rule {t}: only `default` applies to 3D plans"
+        )))
+    }
 }
 
 /// Runs `work` with a recording when `save` is given (written atomically; a 3D plan gets the
 /// 3D blueprint), otherwise with the no-op recorder.
-fn with_spatial_recorder<T>(
+pub(crate) fn with_spatial_recorder<T>(
     save: Option<&Path>,
     work: impl FnOnce(&mut dyn Recorder) -> Result<T, CliError>,
 ) -> Result<T, CliError> {
@@ -212,7 +250,7 @@ fn with_spatial_recorder<T>(
 }
 
 /// A planning error as the command line reports it (mesh errors already name the file).
-fn plan3d_error(shape: &str, e: &SpatialPlanError) -> CliError {
+pub(crate) fn plan3d_error(shape: &str, e: &SpatialPlanError) -> CliError {
     match e {
         SpatialPlanError::Mesh(m) => CliError::input(m),
         other => CliError::input(format!("{shape}: {other}")),

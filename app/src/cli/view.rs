@@ -1,10 +1,12 @@
 //! `caging view SHAPE [plan flags] [--screenshot FILE.png] [--stage S] [--save FILE.rrd]` and
-//! the default viewer.
+//! the default viewer. A mesh (`.obj`, `.stl`) or `box` opens the same viewer on the 3D target
+//! (with the 3D defaults of `caging plan --dim 3`).
 
 use super::common::{load_shape_arg, plan_error, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_OK};
 use crate::viewer::{screenshot, ScreenshotRequest, ShapeSource, ViewStage};
 use caging_planner::plan::plan_with_recorder;
+use caging_planner::spatial::etplanning::{plan_spatial, SpatialParams};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
@@ -39,20 +41,14 @@ pub struct ViewArgs {
 /// Runs `caging view`.
 pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
     if super::plan3d::is_mesh_arg(&args.shape) {
-        return super::plan3d::view(&args.shape, args.screenshot.is_some());
+        return run3d(args, out);
     }
-    let stage = match &args.stage {
-        None => None,
-        Some(s) => Some(ViewStage::parse(s).ok_or_else(|| {
-            let names: Vec<&str> = ViewStage::ALL.iter().map(|s| s.name()).collect();
-            CliError::input(format!("--stage {s}: expected one of {}", names.join(", ")))
-        })?),
-    };
+    let stage = parse_stage(args.stage.as_deref())?;
     let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
     let params = args.flags.to_params()?;
     let Some(path) = args.screenshot else {
         let given = (args.flags != PlanFlags::default()).then_some(params);
-        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage, given)
+        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage, given, None)
             .map_err(CliError::failure)?;
         return Ok(EXIT_OK);
     };
@@ -72,6 +68,54 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
         source,
         stage: stage.unwrap_or(ViewStage::Plan),
         params,
+        params3d: SpatialParams::default(),
+        path: path.clone(),
+        size,
+        show_timings: args.timings,
+    };
+    screenshot(&req).map_err(CliError::failure)?;
+    writeln!(out, "wrote {}", path.display())?;
+    Ok(EXIT_OK)
+}
+
+fn parse_stage(stage: Option<&str>) -> Result<Option<ViewStage>, CliError> {
+    stage
+        .map(|s| {
+            ViewStage::parse(s).ok_or_else(|| {
+                let names: Vec<&str> = ViewStage::ALL.iter().map(|s| s.name()).collect();
+                CliError::input(format!("--stage {s}: expected one of {}", names.join(", ")))
+            })
+        })
+        .transpose()
+}
+
+/// `caging view MESH|box [flags] [--screenshot F.png] [--stage S] [--save F.rrd]`: the viewer
+/// on a 3D target (the 3D defaults of `caging plan --dim 3`, the flags given applied to them).
+fn run3d(args: ViewArgs, out: &mut dyn Write) -> CliResult {
+    let stage = parse_stage(args.stage.as_deref())?;
+    let solid = super::plan3d::load_solid_arg(&args.shape)?;
+    let params = super::plan3d::params_from_flags(&args.flags)?;
+    params
+        .validate(&solid)
+        .map_err(|e| super::plan3d::plan3d_error(&args.shape, &e))?;
+    let Some(path) = args.screenshot else {
+        let given = (args.flags != PlanFlags::default()).then_some(params);
+        crate::viewer::open_at(Some(PathBuf::from(args.shape)), stage, None, given)
+            .map_err(CliError::failure)?;
+        return Ok(EXIT_OK);
+    };
+    let size = parse_size(&args.size)?;
+    if let Some(save) = &args.save {
+        super::plan3d::with_spatial_recorder(Some(save), |rec| {
+            plan_spatial(&solid, &params, rec)
+                .map_err(|e| super::plan3d::plan3d_error(&args.shape, &e))
+        })?;
+    }
+    let req = ScreenshotRequest {
+        source: ShapeSource::from_arg(std::path::Path::new(&args.shape)),
+        stage: stage.unwrap_or(ViewStage::Plan),
+        params: caging_planner::plan::PlanParams::default(),
+        params3d: params,
         path: path.clone(),
         size,
         show_timings: args.timings,

@@ -9,6 +9,7 @@ use super::inspector::{inspector, TableSort};
 use super::panels::{self, Command};
 use super::replay::{self, ReplayRun};
 use super::session::{Session, ShapeSource};
+use super::spatial::{self, Space, SpatialAnalysis};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use super::teaching::Fingers;
@@ -61,6 +62,10 @@ pub struct ViewerApp {
     rerun: Option<PathBuf>,
     /// The open depth frame, when the shape is a depth frame's target.
     pub depth: Option<super::depth::DepthView>,
+    /// The open 3D target, when the shape is a mesh or a built-in solid (the planar session
+    /// then waits, hidden).
+    pub space: Option<Space>,
+    job3d: Option<(u64, Job<Result<SpatialAnalysis, String>>)>,
 }
 
 impl ViewerApp {
@@ -73,15 +78,25 @@ impl ViewerApp {
     /// As [`Self::new`]; with `ctx`, a slow first plan (GA, many pivots) runs in the background.
     fn build(settings: Settings, source: Option<ShapeSource>, ctx: Option<&egui::Context>) -> Self {
         let source = source.unwrap_or_else(|| settings.shape.clone());
-        let (session, status) = match source.load() {
-            Ok(shape) => (Session::new(source, shape), None),
-            Err(e) => (
-                Session::new(ShapeSource::Builtin("polygon".into()), builtin::polygon()),
-                Some(Status {
-                    text: format!("could not open {}: {e}", source.label()),
-                    error: true,
-                }),
-            ),
+        let polygon = || Session::new(ShapeSource::Builtin("polygon".into()), builtin::polygon());
+        let could_not = |e: String| Status {
+            text: format!("could not open {}: {e}", source.label()),
+            error: true,
+        };
+        let mut space = None;
+        let (session, status) = if source.is_spatial() {
+            match source.load_solid() {
+                Ok(solid) => {
+                    space = Some(Space::new(source.clone(), solid));
+                    (polygon(), None)
+                }
+                Err(e) => (polygon(), Some(could_not(e))),
+            }
+        } else {
+            match source.load() {
+                Ok(shape) => (Session::new(source.clone(), shape), None),
+                Err(e) => (polygon(), Some(could_not(e))),
+            }
         };
         let mut app = Self {
             settings,
@@ -106,19 +121,30 @@ impl ViewerApp {
             screenshots: mpsc::channel(),
             rerun: export::rerun_on_path(),
             depth: None,
+            space,
+            job3d: None,
         };
         app.depth = app.open_depth(&app.session.source.clone());
-        app.settings.shape = app.session.source.clone();
+        app.settings.shape = app.current_source();
         app.replan(ctx);
         app
     }
 
+    /// The source shown: the 3D target's when one is open, else the planar session's.
+    pub fn current_source(&self) -> ShapeSource {
+        match &self.space {
+            Some(s) => s.source.clone(),
+            None => self.session.source.clone(),
+        }
+    }
+
     /// The app eframe creates: settings from storage, `path` (a file or built-in name) and
-    /// `params` (the command line's) if given.
+    /// `params` and `params3d` (the command line's) if given.
     pub fn from_creation_context(
         cc: &eframe::CreationContext<'_>,
         path: Option<PathBuf>,
         params: Option<caging_planner::plan::PlanParams>,
+        params3d: Option<caging_planner::spatial::etplanning::SpatialParams>,
     ) -> Self {
         let mut settings: Settings = cc
             .storage
@@ -126,6 +152,9 @@ impl ViewerApp {
             .unwrap_or_default();
         if let Some(p) = params {
             settings.params = p;
+        }
+        if let Some(p) = params3d {
+            settings.params3d = p;
         }
         Self::build(
             settings,
@@ -141,7 +170,10 @@ impl ViewerApp {
 
     /// Whether a background job is running.
     pub fn busy(&self) -> bool {
-        self.job.is_some() || self.replay_job.is_some() || self.verify_job.is_some()
+        self.job.is_some()
+            || self.replay_job.is_some()
+            || self.verify_job.is_some()
+            || self.job3d.is_some()
     }
 
     /// What the verify stage checks: the shown fingers (the plan's, a candidate's or dragged).
@@ -214,8 +246,47 @@ impl ViewerApp {
             .map(|f| f.load(std::sync::atomic::Ordering::Acquire))
     }
 
+    /// Plans the 3D target: as a background job with `ctx` (a GA at 200 pivots takes a second
+    /// or more), else on this thread. A newer request cancels a running one.
+    fn replan3d(&mut self, ctx: Option<&egui::Context>) {
+        self.dirty = false;
+        self.serial += 1;
+        if let Some((_, job)) = self.job3d.take() {
+            job.cancel();
+            self.cancelled_plan = Some(job.finished());
+        }
+        let Some(space) = self.space.as_mut() else {
+            return;
+        };
+        let params = self.settings.params3d.clone();
+        match ctx {
+            Some(ctx) => {
+                let solid = space.solid.clone();
+                let total = params.ga.generations
+                    * 2
+                    * (params.max_fingers + 1 - params.min_fingers.min(params.max_fingers));
+                let job = Job::spawn("planning (3D)", total, ctx, move |tick, cancel| {
+                    spatial::analyse_spatial(&solid, &params, Some(tick), cancel)
+                });
+                self.job3d = Some((self.serial, job));
+            }
+            None => {
+                let result = spatial::analyse_spatial(
+                    &space.solid,
+                    &params,
+                    None,
+                    caging_planner::search::CancelFlag::default(),
+                );
+                space.install(result);
+            }
+        }
+    }
+
     /// Plans the session's shape: on the UI thread when quick, else as a background job.
     fn replan(&mut self, ctx: Option<&egui::Context>) {
+        if self.space.is_some() {
+            return self.replan3d(ctx);
+        }
         self.dirty = false;
         self.serial += 1;
         let params = self.settings.params.clone();
@@ -242,6 +313,20 @@ impl ViewerApp {
     }
 
     fn poll_job(&mut self) {
+        if let Some((serial, job)) = &self.job3d {
+            if let Some(result) = job.poll() {
+                if let (true, Some(space)) = (*serial == self.serial, self.space.as_mut()) {
+                    if let Err(e) = &result {
+                        self.status = Some(Status {
+                            text: format!("could not plan {}: {e}", space.source.label()),
+                            error: true,
+                        });
+                    }
+                    space.install(result);
+                }
+                self.job3d = None;
+            }
+        }
         if let Some((serial, job)) = &self.job {
             if let Some(result) = job.poll() {
                 if *serial == self.serial {
@@ -336,6 +421,33 @@ impl ViewerApp {
     }
 
     fn open(&mut self, source: ShapeSource, ctx: Option<&egui::Context>) {
+        if source.is_spatial() {
+            match source.load_solid() {
+                Ok(solid) => {
+                    self.depth = None;
+                    if let Some((_, job)) = self.job.take() {
+                        job.cancel();
+                    }
+                    self.status = Some(Status {
+                        text: format!("opened {}", source.label()),
+                        error: false,
+                    });
+                    self.settings.shape = source.clone();
+                    if let ShapeSource::File(p) = &source {
+                        self.settings.last_folder = p.parent().map(PathBuf::from);
+                    }
+                    let camera = self.space.as_ref().map(|s| s.view.camera);
+                    let mut space = Space::new(source, solid);
+                    if let Some(c) = camera {
+                        space.view.camera = c;
+                    }
+                    self.space = Some(space);
+                    self.replan3d(ctx);
+                }
+                Err(e) => self.error(format!("could not open {}: {e}", source.label())),
+            }
+            return;
+        }
         if let ShapeSource::File(p) = &source {
             if super::depth::is_depth_file(p) {
                 match super::depth::DepthView::open(p, None) {
@@ -372,6 +484,10 @@ impl ViewerApp {
         if let ShapeSource::File(p) = &source {
             self.settings.last_folder = p.parent().map(PathBuf::from);
         }
+        if let Some((_, job)) = self.job3d.take() {
+            job.cancel();
+        }
+        self.space = None;
         let show_timings = self.session.show_timings;
         self.session = Session::new(source, shape);
         self.session.show_timings = show_timings;
@@ -404,7 +520,15 @@ impl ViewerApp {
                     self.session.candidate = None;
                 }
             }
-            Command::SetGeneration(g) => self.session.generation = g,
+            Command::SetGeneration(g) => match self.space.as_mut() {
+                Some(s) => s.set_generation(g),
+                None => self.session.generation = g,
+            },
+            Command::SelectFace(f) => {
+                if let Some(s) = self.space.as_mut() {
+                    s.view.selected = f;
+                }
+            }
             Command::TogglePlay => self.toggle_play(),
             Command::RunReplay => self.run_replay(ctx),
             Command::RunVerify => self.run_verify(ctx),
@@ -436,6 +560,11 @@ impl ViewerApp {
             Command::OpenInRerun => self.open_in_rerun(),
             Command::CancelJob => {
                 if let Some((_, job)) = self.job.take() {
+                    job.cancel();
+                    self.cancelled_plan = Some(job.finished());
+                    self.info("planning cancelled; the previous plan stays".into());
+                }
+                if let Some((_, job)) = self.job3d.take() {
                     job.cancel();
                     self.cancelled_plan = Some(job.finished());
                     self.info("planning cancelled; the previous plan stays".into());
@@ -484,23 +613,51 @@ impl ViewerApp {
         self.settings.stage = ViewStage::Plan;
     }
 
+    /// The GA generations shown (the 3D target's when one is open): their count and the
+    /// selected one.
+    fn generation_slot(&mut self) -> (usize, &mut usize) {
+        match self.space.as_mut() {
+            Some(s) => (s.generation_count(), &mut s.generation),
+            None => (
+                self.session
+                    .analysis
+                    .as_ref()
+                    .map_or(0, |a| a.generations.len()),
+                &mut self.session.generation,
+            ),
+        }
+    }
+
     fn toggle_play(&mut self) {
-        let n = self
-            .session
-            .analysis
-            .as_ref()
-            .map_or(0, |a| a.generations.len());
+        let playing = self.playing;
+        let (n, g) = self.generation_slot();
         if n == 0 {
             self.playing = false;
             return;
         }
-        self.playing = !self.playing;
-        if self.playing && self.session.generation + 1 >= n {
-            self.session.generation = 0;
+        if !playing && *g + 1 >= n {
+            *g = 0;
         }
+        self.playing = !playing;
     }
 
     fn export(&mut self, kind: ExportKind, path: PathBuf, ctx: Option<&egui::Context>) {
+        if let Some(space) = &self.space {
+            let result = match (&kind, &space.analysis) {
+                (ExportKind::PlanJson, Some(a)) => {
+                    let json = caging_planner::report::plan3d_json(&a.plan);
+                    serde_json::to_string_pretty(&json)
+                        .map_err(|e| e.to_string())
+                        .and_then(|t| export::write_atomic(&path, t.as_bytes()))
+                }
+                (ExportKind::PlanJson, None) => Err("there is no plan to export".into()),
+                _ => Err("3D targets export their plan JSON only".into()),
+            };
+            return match result {
+                Ok(()) => self.info(format!("wrote {}", path.display())),
+                Err(e) => self.error(format!("export failed: {e}")),
+            };
+        }
         let result = match kind {
             ExportKind::PlanJson => match &self.session.analysis {
                 Some(a) => export::export_plan_json(&a.report, &path),
@@ -588,32 +745,48 @@ impl ViewerApp {
         if !self.playing {
             return;
         }
-        let n = self
-            .session
-            .analysis
-            .as_ref()
-            .map_or(0, |a| a.generations.len());
         self.play_clock += ctx.input(|i| i.stable_dt) * self.settings.play_speed;
+        let mut steps = 0;
         while self.play_clock >= 1.0 {
             self.play_clock -= 1.0;
-            if self.session.generation + 1 < n {
-                self.session.generation += 1;
+            steps += 1;
+        }
+        let (n, g) = self.generation_slot();
+        let mut stop = false;
+        for _ in 0..steps {
+            if *g + 1 < n {
+                *g += 1;
             } else {
-                self.playing = false;
+                stop = true;
             }
+        }
+        if stop {
+            self.playing = false;
         }
         ctx.request_repaint();
     }
 
     fn status_bar(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         ui.horizontal(|ui| {
-            let plan = self.job.as_ref().map(|(_, j)| {
-                (
-                    j.label.clone(),
-                    j.fraction(),
-                    format!("{} generations · {:.1} s", j.ticks(), j.elapsed()),
-                )
-            });
+            let plan = self
+                .job
+                .as_ref()
+                .map(|(_, j)| {
+                    (
+                        j.label.clone(),
+                        j.fraction(),
+                        format!("{} generations · {:.1} s", j.ticks(), j.elapsed()),
+                    )
+                })
+                .or_else(|| {
+                    self.job3d.as_ref().map(|(_, j)| {
+                        (
+                            j.label.clone(),
+                            j.fraction(),
+                            format!("{} generations · {:.1} s", j.ticks(), j.elapsed()),
+                        )
+                    })
+                });
             let replay = self.replay_job.as_ref().map(|(_, j)| {
                 (
                     j.label.clone(),
@@ -673,11 +846,69 @@ impl ViewerApp {
             panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
         });
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, &mut commands));
+        if self.space.is_some() {
+            self.frame3d(ui, &mut commands);
+        } else {
+            self.frame2d(ui, &ctx, &mut commands);
+        }
+        if let Some(p) = self.dialog.ui(&ctx) {
+            commands.push(Command::Open(ShapeSource::File(p)));
+        }
+        for c in commands {
+            self.apply(c, Some(&ctx));
+        }
+    }
+
+    /// The side panels and the central 3D view of a 3D target.
+    fn frame3d(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        let Some(space) = self.space.as_mut() else {
+            return;
+        };
+        let stage = self.settings.stage;
         egui::Panel::left("controls")
             .default_size(270.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    panels::shapes_panel(ui, &self.session.source, &mut commands);
+                    panels::shapes_panel(ui, &space.source, commands);
+                    ui.separator();
+                    if panels::params3d_panel(ui, &mut self.settings.params3d) {
+                        self.dirty = true;
+                    }
+                    ui.separator();
+                    ui.heading("Export");
+                    ui.horizontal(|ui| {
+                        let l = ui.label("folder");
+                        ui.text_edit_singleline(&mut self.export_folder)
+                            .labelled_by(l.id);
+                    });
+                    if ui.button("Plan JSON (caging.plan3d/1)").clicked() {
+                        let path = PathBuf::from(&self.export_folder)
+                            .join(format!("{}.plan3d.json", space.solid.name()));
+                        commands.push(Command::Export(ExportKind::PlanJson, path));
+                    }
+                });
+            });
+        let show_timings = self.session.show_timings;
+        let playing = self.playing;
+        space.refresh(stage);
+        egui::Panel::right("inspector")
+            .default_size(380.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    spatial::inspector3d(ui, space, stage, playing, show_timings, commands);
+                });
+            });
+        let busy = self.job3d.is_some();
+        egui::CentralPanel::no_frame().show(ui, |ui| space.central(ui, stage, busy));
+    }
+
+    /// The side panels and the canvas of a planar shape.
+    fn frame2d(&mut self, ui: &mut egui::Ui, ctx: &egui::Context, commands: &mut Vec<Command>) {
+        egui::Panel::left("controls")
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panels::shapes_panel(ui, &self.session.source, commands);
                     ui.separator();
                     if panels::params_panel(ui, &mut self.settings) {
                         if is_quick(&self.settings.params.clone()) {
@@ -695,7 +926,7 @@ impl ViewerApp {
                         &mut self.export_folder,
                         &stem,
                         self.rerun.is_some(),
-                        &mut commands,
+                        commands,
                     );
                 });
             });
@@ -719,13 +950,13 @@ impl ViewerApp {
                         &mut self.sort,
                         playing,
                         busy,
-                        &mut commands,
+                        commands,
                     );
                 });
             });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.canvas
-                .show(ui, &self.session, &self.settings, &mut commands);
+                .show(ui, &self.session, &self.settings, commands);
         });
         if let Some(view) = self.depth.as_mut() {
             let fingers: Vec<caging_planner::kernel::Vec2> = self
@@ -734,15 +965,9 @@ impl ViewerApp {
                 .as_ref()
                 .map(|f| f.geometry.fingers.clone())
                 .unwrap_or_default();
-            if let Some(id) = view.ui(&ctx, &fingers) {
-                self.pick_depth_object(id, Some(&ctx));
+            if let Some(id) = view.ui(ctx, &fingers) {
+                self.pick_depth_object(id, Some(ctx));
             }
-        }
-        if let Some(p) = self.dialog.ui(&ctx) {
-            commands.push(Command::Open(ShapeSource::File(p)));
-        }
-        for c in commands {
-            self.apply(c, Some(&ctx));
         }
     }
 }

@@ -15,6 +15,8 @@
 //! - [`inspector`]: the right-hand panel (stage numbers, teaching verdict, GA plot, candidates);
 //! - [`replay`]: the physics replay player ([`caging_planner::replay::replay`]);
 //! - [`stepper`], [`teaching`], [`export`], [`screenshot`], [`file_dialog`], [`palette`];
+//! - [`spatial`]: 3D targets (meshes, built-in solids): their plan on the worker thread, the
+//!   GA's generations, the inspector; drawn in the central area by
 //! - [`view3d`]: the 3D view of a spatial plan (orbit camera, painter's algorithm).
 //!
 //! Keyboard: Left/Right arrows step the stage, Space plays/pauses (GA generations, or the
@@ -35,6 +37,7 @@ pub mod panels;
 pub mod replay;
 pub mod screenshot;
 pub mod session;
+pub mod spatial;
 pub mod state;
 pub mod stepper;
 pub mod teaching;
@@ -48,6 +51,7 @@ pub use session::ShapeSource;
 pub use stepper::ViewStage;
 
 use caging_planner::plan::PlanParams;
+use caging_planner::spatial::etplanning::SpatialParams;
 use std::path::PathBuf;
 
 /// Key of the persisted settings in eframe's storage.
@@ -55,15 +59,17 @@ pub const STORAGE_KEY: &str = "caging.viewer/1";
 
 /// Opens the viewer on `shape` (a file or a built-in name; the built-in default when `None`).
 pub fn open(shape: Option<PathBuf>) -> anyhow::Result<()> {
-    open_at(shape, None, None)
+    open_at(shape, None, None, None)
 }
 
-/// Opens the viewer on `shape` at `stage` (the persisted stage when `None`) with `params` (the
-/// persisted parameters when `None`).
+/// Opens the viewer on `shape` (a planar shape, a mesh or a built-in solid) at `stage` (the
+/// persisted stage when `None`) with `params` and `params3d` (the persisted parameters when
+/// `None`).
 pub fn open_at(
     shape: Option<PathBuf>,
     stage: Option<ViewStage>,
     params: Option<PlanParams>,
+    params3d: Option<SpatialParams>,
 ) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -76,7 +82,7 @@ pub fn open_at(
         "caging",
         options,
         Box::new(move |cc| {
-            let mut app = ViewerApp::from_creation_context(cc, shape, params);
+            let mut app = ViewerApp::from_creation_context(cc, shape, params, params3d);
             if let Some(stage) = stage {
                 app.settings.stage = stage;
             }

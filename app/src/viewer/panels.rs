@@ -2,12 +2,14 @@
 //! the frame, so no panel mutates the session while it is being drawn.
 
 use super::export::ExportKind;
-use super::session::{shape_list, ShapeSource};
+use super::session::{shape_list, solid_list, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use caging_planner::kernel::Vec2;
 use caging_planner::plan::PlanParams;
 use caging_planner::search::SolverKind;
+use caging_planner::spatial::etplanning::SpatialParams;
+use caging_planner::spatial::search::SpatialSolver;
 use caging_planner::tau::TauRule;
 use caging_planner::tunables::{Choice, Tunable, TunableValue};
 use egui::{DragValue, Ui};
@@ -43,6 +45,8 @@ pub enum Command {
     ResetFingers,
     /// Select a GA generation.
     SetGeneration(usize),
+    /// Select a face of a 3D plan's finger hull (its C-obstacles are drawn), or none.
+    SelectFace(Option<usize>),
     /// Play / pause the generation playback.
     TogglePlay,
     /// Run the physics replay of the plan.
@@ -114,7 +118,8 @@ pub fn stepper_bar(ui: &mut Ui, settings: &Settings, dirty: bool, commands: &mut
     });
 }
 
-/// The shape list, the file dialog button and the drop hint.
+/// The shape list (planar shapes, then the 3D targets under their own header), the file
+/// dialog button and the drop hint.
 pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Command>) {
     ui.heading("Shape");
     for s in shape_list() {
@@ -122,10 +127,19 @@ pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Comma
             commands.push(Command::Open(s));
         }
     }
+    egui::CollapsingHeader::new("3D targets (meshes)")
+        .default_open(current.is_spatial())
+        .show(ui, |ui| {
+            for s in solid_list() {
+                if ui.selectable_label(&s == current, s.label()).clicked() {
+                    commands.push(Command::Open(s));
+                }
+            }
+        });
     if ui.button("Open file…").clicked() {
         commands.push(Command::OpenFileDialog);
     }
-    ui.small("or drop a .json outline or .png mask on the window");
+    ui.small("or drop a .json outline, .png mask or .obj/.stl mesh on the window");
 }
 
 /// Sensor resolution a user starts from when switching the paper's τ rule from "from the
@@ -142,32 +156,61 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     ui.heading("Parameters");
     let ga_runs = p.solver.resolve(p.pivots) == SolverKind::Ga;
     tau_rule(ui, &mut p.tau);
+    tunable_groups(ui, "params", p.tunables(), |group| {
+        group == "plan" || group == "τ" || (group == "GA" && ga_runs)
+    });
+    if ui.button("Defaults").clicked() {
+        *p = PlanParams::default();
+    }
+    *p != before
+}
+
+/// The 3D planner's parameters, generated from [`SpatialParams::tunables`] as the 2D panel is
+/// from [`PlanParams::tunables`] (bounded by the ranges validation accepts). Returns whether
+/// any changed.
+pub fn params3d_panel(ui: &mut Ui, p: &mut SpatialParams) -> bool {
+    let before = p.clone();
+    ui.heading("3D parameters");
+    let pivots = p.pivots.count;
+    let ga_runs = (p.min_fingers..=p.max_fingers)
+        .any(|n| p.solver.resolve(pivots, n) == SpatialSolver::Ga);
+    tunable_groups(ui, "params3d", p.tunables(), |group| {
+        group == "plan" || group == "τ" || (group == "GA" && ga_runs)
+    });
+    if ui.button("Defaults").clicked() {
+        *p = SpatialParams::default();
+    }
+    *p != before
+}
+
+/// Tunables grouped as the planner lists them, one collapsing grid per group (`open` says which
+/// start open).
+fn tunable_groups(
+    ui: &mut Ui,
+    salt: &'static str,
+    tunables: Vec<Tunable<'_>>,
+    open: impl Fn(&str) -> bool,
+) {
     let mut groups: Vec<(&'static str, Vec<Tunable<'_>>)> = Vec::new();
-    for t in p.tunables() {
+    for t in tunables {
         match groups.last_mut() {
             Some((g, list)) if *g == t.group => list.push(t),
             _ => groups.push((t.group, vec![t])),
         }
     }
     for (group, list) in groups {
-        let open = group == "plan" || group == "τ" || (group == "GA" && ga_runs);
         egui::CollapsingHeader::new(format!("{group} parameters"))
-            .default_open(open)
+            .id_salt((salt, group))
+            .default_open(open(group))
             .show(ui, |ui| {
-                egui::Grid::new(("params", group))
-                    .num_columns(2)
-                    .show(ui, |ui| {
-                        for t in list {
-                            tunable_row(ui, t);
-                            ui.end_row();
-                        }
-                    });
+                egui::Grid::new((salt, group)).num_columns(2).show(ui, |ui| {
+                    for t in list {
+                        tunable_row(ui, t);
+                        ui.end_row();
+                    }
+                });
             });
     }
-    if ui.button("Defaults").clicked() {
-        *p = PlanParams::default();
-    }
-    *p != before
 }
 
 /// One parameter: its name (hover: its documentation) and a widget bounded by its range.

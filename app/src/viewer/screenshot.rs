@@ -1,4 +1,5 @@
 //! `caging view SHAPE --screenshot FILE.png [--stage S]`: one frame of the app rendered
+//! (for a planar shape or a 3D target: a mesh or a built-in solid, planned before the frame)
 //! offscreen with egui_kittest's wgpu renderer (no window, no display; set `WGPU_BACKEND=gl` to
 //! use Mesa's llvmpipe through EGL on a machine without a GPU).
 
@@ -8,6 +9,7 @@ use super::session::ShapeSource;
 use super::state::Settings;
 use super::stepper::ViewStage;
 use caging_planner::plan::PlanParams;
+use caging_planner::spatial::etplanning::SpatialParams;
 use std::path::PathBuf;
 
 /// What to render.
@@ -19,6 +21,8 @@ pub struct ScreenshotRequest {
     pub stage: ViewStage,
     /// The planner's parameters.
     pub params: PlanParams,
+    /// The 3D planner's parameters (for a mesh or a built-in solid).
+    pub params3d: SpatialParams,
     /// Output PNG.
     pub path: PathBuf,
     /// Window size in points.
@@ -33,6 +37,7 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
     let settings = Settings {
         stage: req.stage,
         params: req.params.clone(),
+        params3d: req.params3d.clone(),
         ..Settings::default()
     };
     let mut app = ViewerApp::new(settings, Some(req.source.clone()));
@@ -40,7 +45,10 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
     if let Some(s) = app.status.as_ref().filter(|s| s.error) {
         anyhow::bail!("{}", s.text);
     }
-    if req.stage == ViewStage::Replay {
+    if let Some(e) = app.space.as_ref().and_then(|s| s.plan_error.as_ref()) {
+        anyhow::bail!("{}: {e}", req.source.label());
+    }
+    if req.stage == ViewStage::Replay && app.space.is_none() {
         // Without a window the replay runs here, and the picture shows its last frame.
         app.apply(Command::RunReplay, None);
         match &app.session.replay {
@@ -51,7 +59,7 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
             None => {}
         }
     }
-    if req.stage == ViewStage::Verify {
+    if req.stage == ViewStage::Verify && app.space.is_none() {
         // Without a window the verifier runs here, and the picture shows its verdict.
         app.apply(Command::RunVerify, None);
         if let Some(Err(e)) = &app.session.verify {

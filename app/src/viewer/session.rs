@@ -7,6 +7,7 @@
 use super::analysis::Analysis;
 use super::teaching::Fingers;
 use caging_planner::input::{builtin, load_shape, Shape};
+use caging_planner::spatial::mesh::{load_solid, Solid};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -15,28 +16,59 @@ use std::path::{Path, PathBuf};
 pub enum ShapeSource {
     /// A built-in shape by name (`polygon`, `rectangle`, `cylinder`).
     Builtin(String),
-    /// A file (`.json` outline / dataset, `.png` mask).
+    /// A built-in 3D solid by name (`box`, `cylinder`: [`Solid::builtin`]).
+    Solid(String),
+    /// A file (`.json` outline / dataset, `.png` mask, `.pcd` depth frame; `.obj` / `.stl`
+    /// meshes are 3D targets).
     File(PathBuf),
 }
 
+/// The names of the built-in 3D solids ([`Solid::builtin`]).
+pub const SOLID_NAMES: [&str; 2] = ["box", "cylinder"];
+
+/// Whether `path` is a mesh file (`.obj`, `.stl`, any case): a 3D target.
+pub fn is_mesh_file(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("stl"))
+}
+
 impl ShapeSource {
-    /// A command-line argument: a file when it exists, else a built-in name, else a file path
-    /// (which then fails to load with a clear error).
+    /// A command-line argument: a file when it exists, else a built-in name (`box` is the
+    /// built-in 3D solid; the other names the 2D built-ins, as for `caging plan`), else a file
+    /// path (which then fails to load with a clear error).
     pub fn from_arg(arg: &Path) -> Self {
         match arg.to_str() {
             Some(name) if !arg.exists() && builtin::by_name(name).is_some() => {
                 Self::Builtin(name.into())
             }
+            Some(name) if !arg.exists() && Solid::builtin(name).is_some() => {
+                Self::Solid(name.into())
+            }
             _ => Self::File(arg.to_path_buf()),
         }
     }
 
-    /// Loads the shape.
+    /// Whether this is a 3D target (a built-in solid or a mesh file).
+    pub fn is_spatial(&self) -> bool {
+        match self {
+            Self::Solid(_) => true,
+            Self::File(p) => is_mesh_file(p),
+            Self::Builtin(_) => false,
+        }
+    }
+
+    /// Loads the shape (2D sources only).
     pub fn load(&self) -> Result<Shape, String> {
         match self {
             Self::Builtin(name) => {
                 builtin::by_name(name).ok_or_else(|| format!("no built-in shape `{name}`"))
             }
+            Self::Solid(name) => Err(format!("`{name}` is a 3D solid, not a planar shape")),
+            Self::File(path) if is_mesh_file(path) => Err(format!(
+                "{} is a 3D mesh, not a planar shape",
+                path.display()
+            )),
             Self::File(path) if super::depth::is_depth_file(path) => {
                 super::depth::DepthView::open(path, None).map(|v| v.shape())
             }
@@ -44,10 +76,22 @@ impl ShapeSource {
         }
     }
 
+    /// Loads the solid (3D sources only): errors name the file, as `caging plan` reports them.
+    pub fn load_solid(&self) -> Result<Solid, String> {
+        match self {
+            Self::Solid(name) => {
+                Solid::builtin(name).ok_or_else(|| format!("no built-in solid `{name}`"))
+            }
+            Self::File(path) if is_mesh_file(path) => load_solid(path).map_err(|e| e.to_string()),
+            other => Err(format!("{} is not a 3D target", other.label())),
+        }
+    }
+
     /// Short label.
     pub fn label(&self) -> String {
         match self {
             Self::Builtin(n) => n.clone(),
+            Self::Solid(n) => format!("{n} (3D)"),
             Self::File(p) => p.file_name().map_or_else(
                 || p.display().to_string(),
                 |f| f.to_string_lossy().into_owned(),
@@ -77,10 +121,40 @@ pub fn shape_list() -> Vec<ShapeSource> {
     list
 }
 
+/// The 3D targets offered in the list: the built-in solids, then `assets/meshes/*.obj|stl`
+/// when present.
+pub fn solid_list() -> Vec<ShapeSource> {
+    let mut list: Vec<ShapeSource> = SOLID_NAMES
+        .iter()
+        .map(|n| ShapeSource::Solid((*n).into()))
+        .collect();
+    for dir in asset_dirs_of("meshes") {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| is_mesh_file(p))
+            .collect();
+        files.sort();
+        list.extend(files.into_iter().map(ShapeSource::File));
+        break;
+    }
+    list
+}
+
 fn asset_dirs() -> Vec<PathBuf> {
-    let mut dirs = vec![PathBuf::from("assets/shapes")];
-    dirs.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes"));
-    dirs
+    asset_dirs_of("shapes")
+}
+
+/// `assets/<name>` under the working directory, then under the workspace.
+fn asset_dirs_of(name: &str) -> Vec<PathBuf> {
+    vec![
+        Path::new("assets").join(name),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../assets")
+            .join(name),
+    ]
 }
 
 /// The loaded shape with its plan.

@@ -4,6 +4,7 @@
 use super::session::ShapeSource;
 use super::stepper::ViewStage;
 use caging_planner::plan::PlanParams;
+use caging_planner::spatial::etplanning::SpatialParams;
 use serde::{Deserialize, Serialize};
 
 /// Which canvas layers are drawn (a layer also waits for the stage that introduces it).
@@ -82,6 +83,8 @@ pub struct Settings {
     /// Planner parameters: [`PlanParams`] itself, every field persisted (missing ones at their
     /// defaults).
     pub params: PlanParams,
+    /// The 3D planner's parameters ([`SpatialParams`], persisted the same way).
+    pub params3d: SpatialParams,
     /// Layer toggles.
     pub layers: Layers,
     /// The stage shown.
@@ -102,6 +105,7 @@ impl Default for Settings {
     fn default() -> Self {
         Self {
             params: PlanParams::default(),
+            params3d: SpatialParams::default(),
             layers: Layers::default(),
             stage: ViewStage::Plan,
             shape: ShapeSource::Builtin("polygon".into()),
@@ -131,6 +135,9 @@ mod tests {
         s.params.ga.seed_jitter = 0.3;
         s.params.boundary.k1 += 1;
         s.layers.normals = false;
+        s.params3d.pivots.count = 120;
+        s.params3d.ga.population = 32;
+        s.shape = ShapeSource::Solid("box".into());
         let text = serde_json::to_string(&s).unwrap();
         assert_eq!(serde_json::from_str::<Settings>(&text).unwrap(), s);
         // Older or partial settings fall back to defaults field by field.

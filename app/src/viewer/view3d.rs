@@ -7,9 +7,15 @@
 //! 3. [`paint_scene`]: the object's front faces far to near (back faces culled, then the
 //!    painter's algorithm for what a non-convex mesh overlaps), Lambert-shaded, then the hull's edges, the
 //!    pivots, the finger spheres (discs of their projected radius) and the finger hull;
-//! 4. a selected face draws its three fingers ringed and the object's hull translated by the
-//!    face's deepest common point `c`: the pose at which all three C-obstacles are deepest,
-//!    each finger `depth` inside the moved object.
+//! 4. a selected face draws its three fingers ringed, their three C-obstacles
+//!    `O_l = p_l − A` (wireframes in the fingers' colours, in translation space drawn with the
+//!    zero translation at the scene's centre: each is the object mirrored through its centre and
+//!    centred on its finger) and their deepest common point `c` (a translation of the object
+//!    at which each of the three fingers is `depth` inside it), with the object's hull moved by
+//!    `c` faintly.
+//!
+//! The viewer ([`super::app`]) draws it in its central area for 3D targets; the stage picks
+//! what is shown ([`Scene3d::for_stage`]).
 
 use caging_planner::rrd::finger_color;
 use caging_planner::spatial::etplanning::SpatialPlan;
@@ -117,6 +123,39 @@ impl Scene3d {
             centre,
             extent: extent.max(f64::MIN_POSITIVE),
         }
+    }
+}
+
+impl Scene3d {
+    /// The same object with other fingers: `fingers` (centres), the finger hull's `edges` and
+    /// `faces` (from [`caging_planner::spatial::margin::SpatialProblem::evaluate`] of a set,
+    /// e.g. a GA generation's best).
+    pub fn with_fingers(&self, fingers: Vec<Vec3>, edges: Vec<[usize; 2]>, faces: Vec<Face3>) -> Self {
+        Self {
+            fingers,
+            finger_edges: edges,
+            faces,
+            ..self.clone()
+        }
+    }
+
+    /// What a pipeline stage shows of this scene: the object alone (boundary), then its pivots
+    /// (pivots), then the hull it is planned on (hull, C-space); the fingers from the search on.
+    pub fn for_stage(&self, stage: super::stepper::ViewStage) -> Self {
+        use super::stepper::ViewStage as S;
+        let mut s = self.clone();
+        if stage < S::Search {
+            s.fingers.clear();
+            s.finger_edges.clear();
+            s.faces.clear();
+        }
+        if stage < S::Hull {
+            s.hull_edges.clear();
+        }
+        if stage < S::Pivots {
+            s.pivots.clear();
+        }
+        s
     }
 }
 
@@ -290,14 +329,25 @@ fn paint_fingers(
     for &l in &face.fingers {
         painter.circle_stroke(p(scene.fingers[l]), radius + 4.0, ring);
     }
+    // The three C-obstacles O_l = p_l − A, in translation space with the zero translation at
+    // the scene's centre.
+    for &l in &face.fingers {
+        let [r, g, b, _] = finger_color(l);
+        let stroke = Stroke::new(1.0, Color32::from_rgba_unmultiplied(r, g, b, 150));
+        let at = |v: Vec3| p(scene.centre + scene.fingers[l] - v);
+        for e in &scene.hull_edges {
+            painter.line_segment([at(e[0]), at(e[1])], stroke);
+        }
+    }
     // The object moved by the deepest common point: each of the three fingers is `depth`
     // inside it.
-    let ghost = Stroke::new(1.0, Color32::from_rgba_unmultiplied(120, 200, 255, 200));
+    let ghost = Stroke::new(1.0, Color32::from_rgba_unmultiplied(120, 200, 255, 90));
     for e in &scene.hull_edges {
         painter.line_segment([p(e[0] + face.point), p(e[1] + face.point)], ghost);
     }
     let c = p(scene.centre + face.point);
-    painter.circle_filled(c, 3.0, ghost.color);
+    painter.circle_filled(p(scene.centre), 2.5, Color32::WHITE);
+    painter.circle_filled(c, 4.0, Color32::from_rgb(120, 200, 255));
     painter.text(
         c + egui::vec2(6.0, -6.0),
         egui::Align2::LEFT_BOTTOM,
@@ -352,49 +402,4 @@ impl View3d {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
     }
-}
-
-/// A window with the 3D view of one plan and its summary (`caging view MESH`).
-pub struct View3dApp {
-    scene: Scene3d,
-    view: View3d,
-    summary: String,
-}
-
-impl View3dApp {
-    /// The app for `plan` of `solid`.
-    pub fn new(solid: &Solid, plan: &SpatialPlan) -> Self {
-        Self {
-            scene: Scene3d::from_plan(solid, plan),
-            view: View3d::default(),
-            summary: caging_planner::report::plan3d_table(plan),
-        }
-    }
-}
-
-impl eframe::App for View3dApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::right("summary")
-            .default_size(420.0)
-            .show(ui, |ui| {
-                ui.label("drag: orbit · scroll: zoom · click a face's fingers: its deepest point");
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    ui.monospace(&self.summary);
-                });
-            });
-        egui::CentralPanel::default().show(ui, |ui| {
-            self.view.ui(ui, &self.scene);
-        });
-    }
-}
-
-/// Opens a window on the 3D view of `plan`.
-pub fn open(solid: &Solid, plan: &SpatialPlan) -> anyhow::Result<()> {
-    let app = View3dApp::new(solid, plan);
-    eframe::run_native(
-        "caging 3D",
-        eframe::NativeOptions::default(),
-        Box::new(move |_cc| Ok(Box::new(app))),
-    )
-    .map_err(|e| anyhow::anyhow!("{e}"))
 }

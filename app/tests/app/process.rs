@@ -188,3 +188,63 @@ fn view_takes_the_plan_flags_and_saves_the_plan_it_shows() {
     assert_eq!(out.code, 2, "{}", out.stderr);
     assert!(!png.exists());
 }
+
+/// `caging view MESH --screenshot` renders the main viewer on the 3D target offscreen: exit 0,
+/// a PNG whose central area shows the shaded object (many grey levels, not the background) and
+/// the fingers (their colours); a bad mesh exits 2 and writes nothing.
+#[test]
+fn view_mesh_screenshot_renders_the_3d_view() {
+    let dir = TempDir::new("view3d");
+    let gl = [("WGPU_BACKEND", "gl")];
+    let png = dir.join("duck.png");
+    let duck = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/meshes/duck.obj");
+    let out = run_process(
+        &["view", duck, "--screenshot", png.to_str().unwrap()],
+        &gl,
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let img = image::open(&png).expect("a PNG").to_rgba8();
+    let (w, h) = (img.width(), img.height());
+    assert!(w >= 1360 && h >= 860, "{w}x{h}");
+    // The central area, between the side panels and the top/bottom bars.
+    let (x0, x1, y0, y1) = (w * 30 / 100, w * 65 / 100, h * 15 / 100, h * 85 / 100);
+    let mut greys = std::collections::BTreeSet::new();
+    let mut coloured = 0usize;
+    let mut background = 0usize;
+    let finger0 = caging_planner::rrd::finger_color(0);
+    let mut finger_pixels = 0usize;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            if p[..3] == [24, 24, 24] {
+                background += 1;
+            }
+            let spread = p[..3].iter().max().unwrap() - p[..3].iter().min().unwrap();
+            if spread <= 6 && p[0] > 40 {
+                greys.insert(p[0]);
+            } else if spread > 40 {
+                coloured += 1;
+            }
+            if p[..3].iter().zip(&finger0[..3]).all(|(a, b)| a.abs_diff(*b) <= 8) {
+                finger_pixels += 1;
+            }
+        }
+    }
+    let area = ((x1 - x0) * (y1 - y0)) as usize;
+    assert!(background > area / 10, "the 3D view's background: {background} of {area}");
+    assert!(background < area * 95 / 100, "not blank: {background} of {area}");
+    assert!(greys.len() >= 20, "a shaded object: {} grey levels", greys.len());
+    assert!(coloured > 50, "fingers and hull in colour: {coloured}");
+    assert!(finger_pixels > 10, "finger 0's colour: {finger_pixels}");
+    // A mesh with no volume: exit 2, one line naming the file, no PNG.
+    let flat = dir.join("flat.obj");
+    std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let bad = dir.join("bad.png");
+    let out = run_process(
+        &["view", flat.to_str().unwrap(), "--screenshot", bad.to_str().unwrap()],
+        &gl,
+    );
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("flat.obj"), "{}", out.stderr);
+    assert!(!bad.exists());
+}

@@ -105,3 +105,236 @@ fn snapshot_of_the_box_plan() {
     assert_eq!(h.state().selected, Some(0));
     h.snapshot("view3d_box");
 }
+
+// ----------------------------------------------------------------------------------------------
+// The 3D target inside the main viewer: the shape list, the plan on the worker thread, the GA's
+// generations stepped, faces selected, bad meshes.
+
+use caging_app::viewer::panels::Command;
+use caging_app::viewer::session::ShapeSource;
+use caging_app::viewer::spatial::analyse_spatial;
+use caging_app::viewer::state::Settings;
+use caging_app::viewer::{ViewStage, ViewerApp};
+use caging_planner::rng::Rng;
+use caging_planner::search::ga::{GenerationReport, Phase};
+use caging_planner::search::CancelFlag;
+use caging_planner::spatial::ga::SpatialGaRun;
+use caging_planner::spatial::margin::SpatialProblem;
+use caging_planner::spatial::mesh::load_solid;
+use caging_planner::spatial::pivots::sample_pivots;
+use caging_planner::spatial::polytope::Polytope;
+use caging_planner::spatial::search::SpatialSolver;
+use egui_kittest::kittest::Queryable;
+use std::path::PathBuf;
+
+fn duck_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/meshes/duck.obj")
+}
+
+/// Small GA plans (60 pivots, the GA for every finger count) keep the UI tests quick.
+fn ga_params() -> SpatialParams {
+    SpatialParams {
+        pivots: PivotParams {
+            count: 60,
+            ..PivotParams::default()
+        },
+        solver: SpatialSolver::Ga,
+        seed: 7,
+        ..SpatialParams::default()
+    }
+}
+
+/// The GA's generations the viewer shows are the GA's own reports: the first phase's are what
+/// [`SpatialGaRun::report`] and [`SpatialGaRun::step`] give on the same problem, seed and
+/// parameters, generation by generation; and the last generation's best set is the plan
+/// [`plan_spatial`] returns (an independent run with the no-op recorder).
+#[test]
+fn the_viewers_generations_are_the_ga_runs_reports_and_end_at_the_plan() {
+    let solid = load_solid(&duck_path()).unwrap();
+    let params = ga_params();
+    let a = analyse_spatial(&solid, &params, None, CancelFlag::default()).unwrap();
+    let gens = &a.generations;
+    assert!(gens.len() > 10, "the GA ran: {} generations", gens.len());
+    // The same problem, built as plan_spatial builds it, and the first phase stepped by hand.
+    let poly = Polytope::of_solid(&solid).unwrap().polytope;
+    let pivots = sample_pivots(&poly, params.finger_radius, &params.pivots, params.seed);
+    let problem = SpatialProblem::new(poly, params.finger_radius, pivots);
+    let mut run = SpatialGaRun::new(
+        &problem,
+        params.min_fingers,
+        Phase::MaxMargin,
+        &params.ga,
+        Rng::new(params.seed),
+        None,
+    );
+    let same = |x: &GenerationReport, y: &GenerationReport| {
+        x.index == y.index
+            && x.generation == y.generation
+            && x.fingers == y.fingers
+            && x.phase == y.phase
+            && x.best == y.best
+            && x.population == y.population
+            && x.best_margin.to_bits() == y.best_margin.to_bits()
+    };
+    assert!(same(&run.report(), &gens[0]), "generation 0");
+    let first_phase = 1 + gens[1..]
+        .iter()
+        .take_while(|r| r.generation > 0)
+        .count();
+    assert!(first_phase > 2);
+    for (k, g) in gens.iter().enumerate().take(first_phase).skip(1) {
+        assert!(same(&run.step(), g), "generation {k}");
+    }
+    // The last generation's best is the plan's set, and equals an independent plan_spatial's.
+    let plan = plan_spatial(&solid, &params, &mut ()).unwrap();
+    let r = plan.result.as_ref().expect("the duck is caged at 60 pivots");
+    let set: Vec<usize> = r.fingers.iter().map(|f| f.pivot).collect();
+    assert_eq!(gens.last().unwrap().best, set);
+    assert_eq!(a.plan.result.as_ref().unwrap().margin.to_bits(), r.margin.to_bits());
+    assert!(matches!(
+        gens.last().unwrap().phase,
+        Phase::MinScatter { .. }
+    ));
+}
+
+const SIZE: [f32; 2] = [1360.0, 860.0];
+
+fn viewer(stage: ViewStage) -> Harness<'static, ViewerApp> {
+    std::env::set_var("WGPU_BACKEND", "gl");
+    let settings = Settings {
+        stage,
+        params3d: ga_params(),
+        ..Settings::default()
+    };
+    let mut app = ViewerApp::new(settings, None);
+    app.session.show_timings = false;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(SIZE[0], SIZE[1]))
+        .build_eframe(|_cc| app);
+    h.run_steps(2);
+    h
+}
+
+/// Runs frames until the background 3D plan has been installed.
+fn wait_for_plan(h: &mut Harness<'static, ViewerApp>) {
+    let start = std::time::Instant::now();
+    while h.state().busy() || h.state().space.as_ref().is_some_and(|s| s.analysis.is_none()) {
+        assert!(
+            start.elapsed().as_secs() < 300,
+            "the 3D plan did not finish"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+}
+
+/// Selecting a 3D asset in the shape list plans it on the worker thread; the margin shown is
+/// `plan_spatial`'s; first/next/last step the GA's generations (the label, the best margin and
+/// the fingers drawn follow, the last is the plan); a face of the finger hull selected in the
+/// list is drawn with its deepest common point.
+#[test]
+fn a_3d_asset_is_planned_stepped_and_its_faces_selected_in_the_viewer() {
+    let mut h = viewer(ViewStage::Plan);
+    h.get_by_label("3D targets (meshes)").click();
+    h.run_steps(2);
+    h.get_by_label("duck.obj").click();
+    h.run_steps(1);
+    assert!(h.state().space.is_some(), "a 3D target is open");
+    wait_for_plan(&mut h);
+    let solid = load_solid(&duck_path()).unwrap();
+    let expected = plan_spatial(&solid, &ga_params(), &mut ()).unwrap();
+    let r = expected.result.as_ref().unwrap();
+    {
+        let space = h.state().space.as_ref().unwrap();
+        assert_eq!(space.source, ShapeSource::File(duck_path()));
+        let shown = space.analysis.as_ref().unwrap().plan.result.as_ref().unwrap();
+        assert_eq!(shown.margin.to_bits(), r.margin.to_bits());
+        assert_eq!(shown.fingers, r.fingers);
+    }
+    let u = &expected.object.units;
+    h.get_by_label(&format!("certified margin b = {:.6} {u}", r.margin));
+    if let Some(bp) = r.margin_pair {
+        h.get_by_label_contains(&format!("b_pair = {bp:.6} {u}"));
+    }
+    // The search stage: the GA's generations, from the last (the plan's) back to the first.
+    h.get_by_label("search").click();
+    h.run_steps(2);
+    let gens = h.state().space.as_ref().unwrap().analysis.as_ref().unwrap().generations.clone();
+    let last = gens.len() - 1;
+    let check = |h: &mut Harness<'static, ViewerApp>, g: usize| {
+        let space = h.state().space.as_ref().unwrap();
+        assert_eq!(space.generation, g);
+        let shown = space.shown().expect("a scene");
+        let pivots = &space.analysis.as_ref().unwrap().plan.pivots;
+        let fingers: Vec<Vec3> = gens[g].best.iter().map(|&i| pivots[i].position).collect();
+        assert_eq!(shown.scene.fingers, fingers, "the view shows generation {g}'s best");
+        h.get_by_label_contains(&format!("generation {g} of {last}: {} fingers", gens[g].fingers));
+        h.get_by_label_contains(&format!("best margin {:.6}", gens[g].best_margin));
+    };
+    check(&mut h, last);
+    h.get_by_label("first").click();
+    h.run_steps(2);
+    check(&mut h, 0);
+    h.get_by_label("next").click();
+    h.run_steps(2);
+    check(&mut h, 1);
+    h.get_by_label("next").click();
+    h.run_steps(2);
+    check(&mut h, 2);
+    h.get_by_label("prev").click();
+    h.run_steps(2);
+    check(&mut h, 1);
+    h.get_by_label("last").click();
+    h.run_steps(2);
+    check(&mut h, last);
+    let set: Vec<usize> = r.fingers.iter().map(|f| f.pivot).collect();
+    assert_eq!(gens[last].best, set, "the last generation is the plan");
+    // A face of the plan's finger hull, selected in the list.
+    h.get_by_label("plan").click();
+    h.run_steps(2);
+    assert_eq!(h.state().space.as_ref().unwrap().view.selected, None);
+    h.get_by_label_contains("face 1: fingers").click();
+    h.run_steps(2);
+    assert_eq!(h.state().space.as_ref().unwrap().view.selected, Some(1));
+    let f = &r.faces[1];
+    h.get_by_label_contains(&format!(
+        "deepest common point c = ({:.5}, {:.5}, {:.5}), depth {:.6}",
+        f.point.x, f.point.y, f.point.z, f.depth
+    ));
+    // Back to a planar shape: the 2D viewer again.
+    h.get_by_label("polygon").click();
+    h.run_steps(3);
+    assert!(h.state().space.is_none());
+}
+
+/// A mesh with no volume, opened in the viewer: the status bar shows the planner's error naming
+/// the file, no panic, and the current target stays.
+#[test]
+fn a_bad_mesh_shows_its_error_and_keeps_the_current_target() {
+    let dir = crate::TempDir::new("badmesh");
+    let flat = dir.join("flat.obj");
+    std::fs::write(
+        &flat,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n",
+    )
+    .unwrap();
+    let truncated = dir.join("truncated.stl");
+    std::fs::write(&truncated, b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0").unwrap();
+    let mut h = viewer(ViewStage::Plan);
+    h.state_mut()
+        .queue(Command::Open(ShapeSource::Solid("box".into())));
+    h.run_steps(1);
+    wait_for_plan(&mut h);
+    for (path, name) in [(&flat, "flat.obj"), (&truncated, "truncated.stl")] {
+        h.state_mut().queue(Command::Open(ShapeSource::File(path.clone())));
+        h.run_steps(3);
+        let status = h.state().status.clone().expect("a status");
+        assert!(status.error, "{status:?}");
+        assert!(status.text.contains(name), "{}", status.text);
+        h.get_by_label_contains(&format!("could not open {name}"));
+        let space = h.state().space.as_ref().expect("the box stays");
+        assert_eq!(space.source, ShapeSource::Solid("box".into()));
+        assert!(space.analysis.is_some());
+    }
+}

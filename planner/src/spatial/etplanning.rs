@@ -32,6 +32,9 @@ use std::time::Instant;
 /// Smallest and largest finger counts in 3D (the paper's 4 to 6).
 pub const SPATIAL_FINGERS: std::ops::RangeInclusive<usize> = 4..=6;
 
+/// Pivot counts a 3D plan accepts.
+pub const SPATIAL_PIVOTS: std::ops::RangeInclusive<usize> = 4..=20_000;
+
 /// Every tunable of a 3D plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -81,16 +84,21 @@ pub enum SpatialPlanError {
     /// The hull could not be built.
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// The recorder asked the search to stop (the viewer's Esc).
+    #[error("planning cancelled")]
+    Cancelled,
 }
 
 impl SpatialParams {
     /// Every range problem (empty when the parameters are usable).
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
-        if !(4..=20_000).contains(&self.pivots.count) {
+        if !SPATIAL_PIVOTS.contains(&self.pivots.count) {
             out.push(format!(
-                "pivot count {} must be between 4 and 20000",
-                self.pivots.count
+                "pivot count {} must be between {} and {}",
+                self.pivots.count,
+                SPATIAL_PIVOTS.start(),
+                SPATIAL_PIVOTS.end()
             ));
         }
         if self.pivots.candidates_per_pivot == 0 {
@@ -132,13 +140,15 @@ pub fn tau_context(a: &Polytope, units: &crate::units::Units) -> TauContext {
     }
 }
 
-/// Runs Algorithm 1 on `problem`; records every attempt.
+/// Runs Algorithm 1 on `problem`; records every attempt. Stops with
+/// [`SpatialPlanError::Cancelled`] once `rec` is cancelled (polled by the searches between
+/// generations and every few thousand sets).
 pub fn et_planning_spatial(
     problem: &SpatialProblem,
     params: &SpatialParams,
     ctx: &TauContext,
     rec: &mut dyn Recorder,
-) -> Result<(Vec<Attempt3>, Selection), TauError> {
+) -> Result<(Vec<Attempt3>, Selection), SpatialPlanError> {
     let tol = MARGIN_REL_TOL * problem.polytope().surface_scale();
     let mut ga = SpatialGa::new(params.ga.clone(), params.seed);
     let mut attempts = Vec::new();
@@ -151,12 +161,18 @@ pub fn et_planning_spatial(
             _ => &mut Exhaustive,
         };
         let max = solver.max_margin(problem, n, rec);
+        if rec.cancelled() {
+            return Err(SpatialPlanError::Cancelled);
+        }
         let mut chosen = None;
         let mut threshold = None;
         if let Some(m) = &max {
             let t = params.tau.threshold(m.margin, ctx)?;
             if m.margin > t.tau + tol {
                 chosen = solver.min_scatter(problem, n, t.tau + tol, rec);
+                if rec.cancelled() {
+                    return Err(SpatialPlanError::Cancelled);
+                }
             }
             if best_overall
                 .as_ref()
@@ -242,6 +258,17 @@ pub fn plan_spatial(
     params: &SpatialParams,
     rec: &mut dyn Recorder,
 ) -> Result<SpatialPlan, SpatialPlanError> {
+    plan_spatial_with_problem(solid, params, rec).map(|(plan, _)| plan)
+}
+
+/// [`plan_spatial`], also returning the problem it planned on (hull, pivots and the depth
+/// caches), so that a caller can evaluate other finger sets of the same pivots, e.g. the
+/// best set of each GA generation (the viewer does).
+pub fn plan_spatial_with_problem(
+    solid: &Solid,
+    params: &SpatialParams,
+    rec: &mut dyn Recorder,
+) -> Result<(SpatialPlan, SpatialProblem), SpatialPlanError> {
     let start = Instant::now();
     params.validate(solid)?;
     let hulled = Polytope::of_solid(solid)?;
@@ -291,5 +318,5 @@ pub fn plan_spatial(
         },
     };
     rec.spatial_plan(solid, &plan);
-    Ok(plan)
+    Ok((plan, problem))
 }

@@ -27,6 +27,9 @@ use crate::search::SearchObserver;
 use crate::search::{MaxMargin, MinScatter};
 use serde::{Deserialize, Serialize};
 
+/// Smallest GA population a 3D plan accepts.
+pub const SPATIAL_MIN_POPULATION: usize = 4;
+
 /// Parameters of the spatial GA.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -76,8 +79,11 @@ impl SpatialGaParams {
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
         let rate = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
-        if self.population < 4 {
-            out.push(format!("GA population {} must be ≥ 4", self.population));
+        if self.population < SPATIAL_MIN_POPULATION {
+            out.push(format!(
+                "GA population {} must be ≥ {SPATIAL_MIN_POPULATION}",
+                self.population
+            ));
         }
         if self.elitism >= self.population {
             out.push(format!(

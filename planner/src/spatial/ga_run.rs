@@ -306,10 +306,13 @@ impl<'p> SpatialGaRun<'p> {
         }
     }
 
-    /// Runs until `term`, reporting every generation to `rec`.
+    /// Runs until `term` (or until `rec` is cancelled), reporting every generation to `rec`.
     pub fn run(&mut self, term: Termination, rec: &mut dyn SearchObserver) -> SpatialGaOutcome {
         rec.generation(&self.report());
-        while self.generation < term.max_generations && self.since_improvement < term.stagnation {
+        while self.generation < term.max_generations
+            && self.since_improvement < term.stagnation
+            && !rec.cancelled()
+        {
             let r = self.step();
             rec.generation(&r);
         }

@@ -88,14 +88,33 @@ impl SpatialSolver {
 
 /// Calls `f` on every increasing `n`-subset of `0..size`, in lexicographic order.
 pub fn for_each_set(size: usize, n: usize, f: &mut dyn FnMut(&[usize])) {
+    for_each_set_until(size, n, &mut || false, f);
+}
+
+/// Sets between two polls of the observer's cancellation in the exhaustive searches.
+const CANCEL_POLL_SETS: usize = 1 << 12;
+
+/// [`for_each_set`], stopping early once `stop()` (polled every [`CANCEL_POLL_SETS`] sets)
+/// says so; returns whether it stopped early.
+pub fn for_each_set_until(
+    size: usize,
+    n: usize,
+    stop: &mut dyn FnMut() -> bool,
+    f: &mut dyn FnMut(&[usize]),
+) -> bool {
     if n == 0 || n > size {
-        return;
+        return false;
     }
     let mut set: Vec<usize> = (0..n).collect();
+    let mut count = 0usize;
     loop {
+        count += 1;
+        if count % CANCEL_POLL_SETS == 0 && stop() {
+            return true;
+        }
         f(&set);
         let Some(i) = (0..n).rev().find(|&i| set[i] < size - n + i) else {
-            return;
+            return false;
         };
         set[i] += 1;
         for j in i + 1..n {
@@ -124,9 +143,9 @@ impl SpatialSearch for Exhaustive {
         &mut self,
         p: &SpatialProblem,
         n: usize,
-        _: &mut dyn SearchObserver,
+        rec: &mut dyn SearchObserver,
     ) -> Option<MaxMargin> {
-        max_margin(p, n)
+        max_margin_observed(p, n, rec)
     }
 
     fn min_scatter(
@@ -134,16 +153,26 @@ impl SpatialSearch for Exhaustive {
         p: &SpatialProblem,
         n: usize,
         threshold: f64,
-        _: &mut dyn SearchObserver,
+        rec: &mut dyn SearchObserver,
     ) -> Option<MinScatter> {
-        min_scatter(p, n, threshold)
+        min_scatter_observed(p, n, threshold, rec)
     }
 }
 
 /// The certified set with the largest margin (the first in lexicographic order on ties).
 pub fn max_margin(p: &SpatialProblem, n: usize) -> Option<MaxMargin> {
+    max_margin_observed(p, n, &mut ())
+}
+
+/// [`max_margin`], stopped early (with the best so far, which the caller discards) once
+/// `rec` is cancelled.
+pub fn max_margin_observed(
+    p: &SpatialProblem,
+    n: usize,
+    rec: &mut dyn SearchObserver,
+) -> Option<MaxMargin> {
     let mut best: Option<MaxMargin> = None;
-    for_each_set(p.pivots().len(), n, &mut |set| {
+    for_each_set_until(p.pivots().len(), n, &mut || rec.cancelled(), &mut |set| {
         let floor = best.as_ref().map_or(f64::NEG_INFINITY, |b| b.margin);
         if let Some(m) = p.score(set, floor).margin() {
             if m > floor {
@@ -159,8 +188,18 @@ pub fn max_margin(p: &SpatialProblem, n: usize) -> Option<MaxMargin> {
 
 /// The least-scatter certified set whose margin exceeds `threshold`.
 pub fn min_scatter(p: &SpatialProblem, n: usize, threshold: f64) -> Option<MinScatter> {
+    min_scatter_observed(p, n, threshold, &mut ())
+}
+
+/// [`min_scatter`], stopped early once `rec` is cancelled.
+pub fn min_scatter_observed(
+    p: &SpatialProblem,
+    n: usize,
+    threshold: f64,
+    rec: &mut dyn SearchObserver,
+) -> Option<MinScatter> {
     let mut best: Option<MinScatter> = None;
-    for_each_set(p.pivots().len(), n, &mut |set| {
+    for_each_set_until(p.pivots().len(), n, &mut || rec.cancelled(), &mut |set| {
         let Some(scatter) = p.scatter(set) else {
             return;
         };
