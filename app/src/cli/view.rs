@@ -4,6 +4,7 @@
 
 use super::common::{load_shape_arg, plan_error, with_recorder, PlanFlags};
 use super::{CliError, CliResult, EXIT_OK};
+use crate::viewer::screenshot::BadFace;
 use crate::viewer::{screenshot, ScreenshotRequest, ShapeSource, ViewStage};
 use caging_planner::plan::plan_with_recorder;
 use caging_planner::spatial::etplanning::{plan_spatial, SpatialParams};
@@ -33,6 +34,10 @@ pub struct ViewArgs {
     /// Screenshot size in points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1360x860")]
     pub size: String,
+    /// With `--screenshot` of a 3D target: select face K of the finger hull (its three
+    /// C-obstacles and their deepest common point are drawn).
+    #[arg(long, value_name = "K", requires = "screenshot")]
+    pub face: Option<usize>,
     /// With `--screenshot`: also write a Rerun recording of the plan shown.
     #[arg(long, value_name = "FILE.rrd", requires = "screenshot")]
     pub save: Option<PathBuf>,
@@ -42,6 +47,12 @@ pub struct ViewArgs {
 pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
     if super::plan3d::is_mesh_arg(&args.shape) {
         return run3d(args, out);
+    }
+    if args.face.is_some() {
+        return Err(CliError::input(format!(
+            "{}: --face selects a face of a 3D plan's finger hull (meshes and box only)",
+            args.shape
+        )));
     }
     let stage = parse_stage(args.stage.as_deref())?;
     let source = ShapeSource::from_arg(std::path::Path::new(&args.shape));
@@ -69,6 +80,7 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
         stage: stage.unwrap_or(ViewStage::Plan),
         params,
         params3d: SpatialParams::default(),
+        face: None,
         path: path.clone(),
         size,
         show_timings: args.timings,
@@ -116,11 +128,15 @@ fn run3d(args: ViewArgs, out: &mut dyn Write) -> CliResult {
         stage: stage.unwrap_or(ViewStage::Plan),
         params: caging_planner::plan::PlanParams::default(),
         params3d: params,
+        face: args.face,
         path: path.clone(),
         size,
         show_timings: args.timings,
     };
-    screenshot(&req).map_err(CliError::failure)?;
+    screenshot(&req).map_err(|e| match e.downcast_ref::<BadFace>() {
+        Some(b) => CliError::input(format!("{}: {b}", args.shape)),
+        None => CliError::failure(e),
+    })?;
     writeln!(out, "wrote {}", path.display())?;
     Ok(EXIT_OK)
 }

@@ -1,5 +1,5 @@
 //! A small pure-egui file picker (no native dialog, no GTK): browse folders, pick a `.json`
-//! or `.png` shape file, or type a path.
+//! or `.png` shape file, a `.pcd` depth frame or an `.obj` / `.stl` mesh, or type a path.
 
 use std::path::{Path, PathBuf};
 
@@ -75,7 +75,7 @@ impl FileDialog {
     }
 }
 
-/// Folders, then `.json` / `.png` / `.pcd` files, sorted by name.
+/// Folders, then `.json` / `.png` / `.pcd` / `.obj` / `.stl` files, sorted by name.
 fn list(folder: &Path) -> Vec<(PathBuf, bool)> {
     let Ok(entries) = std::fs::read_dir(folder) else {
         return Vec::new();
@@ -86,7 +86,7 @@ fn list(folder: &Path) -> Vec<(PathBuf, bool)> {
         .filter(|(p, dir)| {
             *dir || p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
                 let e = e.to_ascii_lowercase();
-                e == "json" || e == "png" || e == "pcd"
+                matches!(e.as_str(), "json" | "png" | "pcd" | "obj" | "stl")
             })
         })
         .filter(|(p, _)| {

@@ -12,6 +12,27 @@ use caging_planner::plan::PlanParams;
 use caging_planner::spatial::etplanning::SpatialParams;
 use std::path::PathBuf;
 
+/// `--face K` beyond the plan's faces (bad input: the caller exits 2).
+#[derive(Debug)]
+pub struct BadFace {
+    /// The face asked for.
+    pub face: usize,
+    /// How many faces the plan has.
+    pub faces: usize,
+}
+
+impl std::fmt::Display for BadFace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "--face {}: the plan's finger hull has {} faces",
+            self.face, self.faces
+        )
+    }
+}
+
+impl std::error::Error for BadFace {}
+
 /// What to render.
 #[derive(Clone, Debug)]
 pub struct ScreenshotRequest {
@@ -23,6 +44,8 @@ pub struct ScreenshotRequest {
     pub params: PlanParams,
     /// The 3D planner's parameters (for a mesh or a built-in solid).
     pub params3d: SpatialParams,
+    /// A 3D target's face of the finger hull to select (its C-obstacles drawn).
+    pub face: Option<usize>,
     /// Output PNG.
     pub path: PathBuf,
     /// Window size in points.
@@ -47,6 +70,17 @@ pub fn screenshot(req: &ScreenshotRequest) -> anyhow::Result<()> {
     }
     if let Some(e) = app.space.as_ref().and_then(|s| s.plan_error.as_ref()) {
         anyhow::bail!("{}: {e}", req.source.label());
+    }
+    if let (Some(k), Some(space)) = (req.face, app.space.as_mut()) {
+        let faces = space
+            .analysis
+            .as_ref()
+            .and_then(|a| a.plan.result.as_ref())
+            .map_or(0, |r| r.faces.len());
+        if k >= faces {
+            return Err(BadFace { face: k, faces }.into());
+        }
+        space.view.selected = Some(k);
     }
     if req.stage == ViewStage::Replay && app.space.is_none() {
         // Without a window the replay runs here, and the picture shows its last frame.

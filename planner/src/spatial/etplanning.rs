@@ -320,3 +320,57 @@ pub fn plan_spatial_with_problem(
     rec.spatial_plan(solid, &plan);
     Ok((plan, problem))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::etplanning::AttemptObserver;
+    use crate::search::ga::GenerationReport;
+    use crate::search::SearchObserver;
+
+    /// Cancels after `after` generation reports.
+    struct CancelAfter {
+        after: usize,
+        seen: usize,
+    }
+    impl SearchObserver for CancelAfter {
+        fn generation(&mut self, _: &GenerationReport) {
+            self.seen += 1;
+        }
+        fn cancelled(&self) -> bool {
+            self.seen >= self.after
+        }
+    }
+    impl AttemptObserver for CancelAfter {}
+    impl Recorder for CancelAfter {}
+
+    /// The viewer's Esc: a cancelled recorder stops the GA between generations and the
+    /// exhaustive search within a few thousand sets (here `C(300, 6)` ≈ 10¹³ sets, which would
+    /// not finish), and the plan is the typed `Cancelled` error.
+    #[test]
+    fn a_cancelled_recorder_stops_the_ga_and_the_exhaustive_search() {
+        let cube = Solid::cuboid(1.0, 1.0, 1.0).unwrap();
+        let mut ga = SpatialParams {
+            solver: SpatialSolver::Ga,
+            ..SpatialParams::default()
+        };
+        ga.ga.generations = 1_000_000;
+        ga.ga.stagnation = 1_000_000;
+        let mut rec = CancelAfter { after: 5, seen: 0 };
+        let err = plan_spatial(&cube, &ga, &mut rec).unwrap_err();
+        assert!(matches!(err, SpatialPlanError::Cancelled), "{err}");
+        assert_eq!(rec.seen, 5, "stopped at the first poll after the fifth generation");
+        let exhaustive = SpatialParams {
+            pivots: PivotParams {
+                count: 300,
+                ..PivotParams::default()
+            },
+            min_fingers: 6,
+            solver: SpatialSolver::Exhaustive,
+            ..SpatialParams::default()
+        };
+        let mut rec = CancelAfter { after: 0, seen: 0 };
+        let err = plan_spatial(&cube, &exhaustive, &mut rec).unwrap_err();
+        assert_eq!(err.to_string(), "planning cancelled");
+    }
+}
