@@ -579,7 +579,10 @@ impl ViewerApp {
                 }
             }
             Command::OpenFileDialog => self.dialog.show_at(self.settings.last_folder.as_deref()),
-            Command::Refit => self.canvas.refit(),
+            Command::Refit => match self.space.as_mut() {
+                Some(s) => s.view.camera = super::view3d::Camera::default(),
+                None => self.canvas.refit(),
+            },
         }
     }
 
@@ -840,7 +843,9 @@ impl ViewerApp {
         self.advance_playback(&ctx);
         self.advance_replay(&ctx);
         self.advance_verify(&ctx);
-        self.maybe_verify(Some(&ctx));
+        if self.space.is_none() {
+            self.maybe_verify(Some(&ctx));
+        }
         let mut commands = std::mem::take(&mut self.pending);
         egui::Panel::top("stepper").show(ui, |ui| {
             panels::stepper_bar(ui, &self.settings, self.dirty, &mut commands);
