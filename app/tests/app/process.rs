@@ -206,12 +206,12 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     let img = image::open(&png).expect("a PNG").to_rgba8();
     let (w, h) = (img.width(), img.height());
     assert!(w >= 1360 && h >= 860, "{w}x{h}");
-    // The central area, between the side panels and the top/bottom bars.
-    let (x0, x1, y0, y1) = (w * 30 / 100, w * 65 / 100, h * 15 / 100, h * 85 / 100);
+    // The central area, between the side panels (270 and 380 points) and the top/bottom bars.
+    let (x0, x1, y0, y1) = (w * 21 / 100, w * 70 / 100, h * 5 / 100, h * 95 / 100);
     let mut greys = std::collections::BTreeSet::new();
     let mut coloured = 0usize;
     let mut background = 0usize;
-    let finger0 = caging_planner::rrd::finger_color(0);
+    let fingers: Vec<[u8; 4]> = (0..6).map(caging_planner::rrd::finger_color).collect();
     let mut finger_pixels = 0usize;
     for y in y0..y1 {
         for x in x0..x1 {
@@ -225,7 +225,10 @@ fn view_mesh_screenshot_renders_the_3d_view() {
             } else if spread > 40 {
                 coloured += 1;
             }
-            if p[..3].iter().zip(&finger0[..3]).all(|(a, b)| a.abs_diff(*b) <= 8) {
+            if fingers
+                .iter()
+                .any(|f| p[..3].iter().zip(&f[..3]).all(|(a, b)| a.abs_diff(*b) <= 8))
+            {
                 finger_pixels += 1;
             }
         }
@@ -235,7 +238,7 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     assert!(background < area * 95 / 100, "not blank: {background} of {area}");
     assert!(greys.len() >= 20, "a shaded object: {} grey levels", greys.len());
     assert!(coloured > 50, "fingers and hull in colour: {coloured}");
-    assert!(finger_pixels > 10, "finger 0's colour: {finger_pixels}");
+    assert!(finger_pixels > 100, "the fingers' colours: {finger_pixels}");
     // A mesh with no volume: exit 2, one line naming the file, no PNG.
     let flat = dir.join("flat.obj");
     std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
