@@ -182,22 +182,8 @@ fn generations(ui: &mut Ui, session: &Session, playing: bool, commands: &mut Vec
         return;
     }
     let last = a.generations.len() - 1;
-    let mut g = session.generation.min(last);
-    ui.horizontal(|ui| {
-        if ui
-            .button(if playing { "pause" } else { "play" })
-            .on_hover_text("Space")
-            .clicked()
-        {
-            commands.push(Command::TogglePlay);
-        }
-        if ui
-            .add(egui::Slider::new(&mut g, 0..=last).text("generation"))
-            .changed()
-        {
-            commands.push(Command::SetGeneration(g));
-        }
-    });
+    let g = session.generation.min(last);
+    super::panels::generation_controls(ui, g, last, playing, commands);
     let rep = &a.generations[g];
     let phase = match rep.phase {
         caging_planner::search::ga::Phase::MaxMargin => "largest margin".to_string(),

@@ -118,6 +118,42 @@ pub fn stepper_bar(ui: &mut Ui, settings: &Settings, dirty: bool, commands: &mut
     });
 }
 
+/// The GA generation controls of the search stage (2D and 3D): first, previous, next, last,
+/// play/pause (Space) and a slider over generations `0..=last`, `g` shown.
+pub fn generation_controls(
+    ui: &mut Ui,
+    g: usize,
+    last: usize,
+    playing: bool,
+    commands: &mut Vec<Command>,
+) {
+    ui.horizontal(|ui| {
+        let mut go = |ui: &mut Ui, label: &str, hover: &str, to: usize| {
+            if ui.button(label).on_hover_text(hover).clicked() {
+                commands.push(Command::SetGeneration(to));
+            }
+        };
+        go(ui, "first", "the first generation", 0);
+        go(ui, "prev", "the previous generation", g.saturating_sub(1));
+        go(ui, "next", "the next generation", (g + 1).min(last));
+        go(ui, "last", "the last generation (the plan's)", last);
+        if ui
+            .button(if playing { "pause" } else { "play" })
+            .on_hover_text("Space")
+            .clicked()
+        {
+            commands.push(Command::TogglePlay);
+        }
+    });
+    let mut shown = g;
+    if ui
+        .add(egui::Slider::new(&mut shown, 0..=last).text("generation"))
+        .changed()
+    {
+        commands.push(Command::SetGeneration(shown));
+    }
+}
+
 /// The shape list (planar shapes, then the 3D targets under their own header), the file
 /// dialog button and the drop hint.
 pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Command>) {

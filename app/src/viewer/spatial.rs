@@ -324,31 +324,8 @@ fn generations(
         return;
     }
     let last = a.generations.len() - 1;
-    let mut g = space.generation.min(last);
-    ui.horizontal(|ui| {
-        let mut go = |ui: &mut Ui, label: &str, hover: &str, to: usize| {
-            if ui.button(label).on_hover_text(hover).clicked() {
-                commands.push(Command::SetGeneration(to));
-            }
-        };
-        go(ui, "first", "the first generation", 0);
-        go(ui, "prev", "the previous generation", g.saturating_sub(1));
-        go(ui, "next", "the next generation", (g + 1).min(last));
-        go(ui, "last", "the last generation (the plan's)", last);
-        if ui
-            .button(if playing { "pause" } else { "play" })
-            .on_hover_text("Space")
-            .clicked()
-        {
-            commands.push(Command::TogglePlay);
-        }
-    });
-    if ui
-        .add(egui::Slider::new(&mut g, 0..=last).text("generation"))
-        .changed()
-    {
-        commands.push(Command::SetGeneration(g));
-    }
+    let g = space.generation.min(last);
+    super::panels::generation_controls(ui, g, last, playing, commands);
     let rep = &a.generations[g];
     let phase = match rep.phase {
         Phase::MaxMargin => "largest margin".to_string(),

@@ -210,6 +210,19 @@ fn ga_generations_drive_the_slider_and_the_plot() {
     assert_eq!(h.state().session.generation, 0);
     let g0 = &h.state().session.analysis.as_ref().unwrap().generations[0];
     h.get_by_label_contains(&format!("best margin {:.6}", g0.best_margin));
+    // next / last / prev / first step through them.
+    h.get_by_label("next").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.generation, 1);
+    h.get_by_label("last").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.generation, n - 1);
+    h.get_by_label("prev").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.generation, n - 2);
+    h.get_by_label("first").click();
+    h.run_steps(2);
+    assert_eq!(h.state().session.generation, 0);
     // Playing advances the generation.
     h.state_mut().queue(Command::TogglePlay);
     h.run_steps(30);

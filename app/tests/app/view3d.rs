@@ -338,3 +338,33 @@ fn a_bad_mesh_shows_its_error_and_keeps_the_current_target() {
         assert!(space.analysis.is_some());
     }
 }
+
+/// A 3D plan runs off the UI thread and Esc cancels it: the planner's spatial GA stops (its
+/// thread returns), the status says so and the previous plan stays.
+#[test]
+fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
+    let mut h = viewer(ViewStage::Search);
+    h.state_mut()
+        .queue(Command::Open(ShapeSource::Solid("box".into())));
+    h.run_steps(1);
+    wait_for_plan(&mut h);
+    let before = h.state().space.as_ref().unwrap().analysis.as_ref().unwrap().plan.clone();
+    // A GA that never stops by itself: only Esc can end it.
+    let params = &mut h.state_mut().settings.params3d;
+    params.ga.generations = 1_000_000_000;
+    params.ga.stagnation = 1_000_000_000;
+    h.key_press(egui::Key::R);
+    h.run_steps(3);
+    assert!(h.state().busy(), "the 3D plan runs off the UI thread");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().busy());
+    h.get_by_label_contains("planning cancelled");
+    let space = h.state().space.as_ref().unwrap();
+    assert_eq!(space.analysis.as_ref().unwrap().plan, before, "the previous plan stays");
+    let start = std::time::Instant::now();
+    while h.state().cancelled_plan_stopped() != Some(true) {
+        assert!(start.elapsed().as_secs() < 120, "the cancelled GA kept running");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
