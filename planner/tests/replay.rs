@@ -617,3 +617,62 @@ fn replay_validation_reports_every_problem_at_once() {
     }
     assert!(ReplayParams::default().validate().is_ok());
 }
+
+/// The rectangle of Table 2 at ω = 1/2: above its `ω* ≈ 0.41` the verifier certifies an
+/// escape (turn, then slide); the scripted push along that path, with the fingers held at the
+/// replay's start, takes the object out in rapier too. The same push along a path that slides
+/// straight through a finger (not free) is blocked: the servo does not tunnel, so the check
+/// can fail.
+#[test]
+fn a_certified_escape_path_pushes_the_object_out_and_a_blocked_path_does_not() {
+    use caging_planner::replay::push_along_path;
+    use caging_planner::verify::{verify, Pose, TrueObject, Verdict, VerifyParams};
+    let shape = builtin::rectangle();
+    let r = 0.01;
+    let report = planned(&shape, r);
+    let plan = report.plan().unwrap();
+    let omega = 0.5;
+    let fingers: Vec<Vec2> = plan
+        .fingers
+        .iter()
+        .map(|f| f.position + f.normal * (omega * plan.margin))
+        .collect();
+    let object = TrueObject::new(&shape);
+    let v = verify(&object, &fingers, r, Pose::default(), &VerifyParams::default()).unwrap();
+    let Verdict::Escapes { path } = &v.verdict else {
+        panic!("ω = 1/2 must be a certified escape, got {}", v.verdict.name());
+    };
+    assert!(
+        path.iter().any(|p| p.theta.abs() > 0.05),
+        "the rectangle's escape turns: {path:?}"
+    );
+    let setup = ReplaySetup::from_report(&report).unwrap();
+    let params = ReplayParams {
+        finger_radius: r,
+        ..quiet(omega)
+    };
+    let out = push_along_path(&setup, &params, &object, path, &mut ()).unwrap();
+    assert!(out.outcome.escaped(), "{}", out.outcome);
+    // Deterministic: the same push twice is bit-identical.
+    let again = push_along_path(&setup, &params, &object, path, &mut ()).unwrap();
+    assert_eq!(out.outcome, again.outcome);
+    assert_eq!(out.final_pose, again.final_pose);
+
+    // Not free: straight towards the finger with the largest x, without turning.
+    let k = (0..fingers.len())
+        .max_by(|&a, &b| fingers[a].x.total_cmp(&fingers[b].x))
+        .unwrap();
+    let through = [Pose::default(), Pose::new(4.0 * fingers[k].x, 0.0, 0.0)];
+    let blocked = push_along_path(&setup, &params, &object, &through, &mut ()).unwrap();
+    assert!(!blocked.outcome.escaped(), "{}", blocked.outcome);
+    assert!(
+        blocked.final_pose.0.x < fingers[k].x,
+        "the object stays on the near side of the finger: {:?}",
+        blocked.final_pose
+    );
+    // A bad path is a typed error.
+    assert!(matches!(
+        push_along_path(&setup, &params, &object, &[], &mut ()),
+        Err(ReplayError::Params(_))
+    ));
+}

@@ -341,3 +341,40 @@ fn bad_input_is_exit_2_with_one_line_and_no_file() {
         "plan",
     );
 }
+
+/// `caging table2`: every cell's certified verdict, and for each certified escape the physics
+/// outcome of the scripted push along its path (issue 9). The rectangle at ω = 1/2 is the
+/// worked case (`ω* = √2 − 1 < 1/2`): certified escapes, and the push takes it out in rapier;
+/// caged cells get no push.
+#[test]
+fn table2_pushes_every_certified_escape_along_its_path() {
+    let out = caging(&["table2", "--trials", "1", "--json"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let doc = out.json();
+    let mut escapes = 0;
+    for row in doc["rows"].as_array().unwrap() {
+        for cell in row["cells"].as_array().unwrap() {
+            let push = &cell["scripted_push"];
+            match cell["certified"].as_str().unwrap() {
+                "escapes" => {
+                    escapes += 1;
+                    assert_eq!(push["outcome"], "escaped", "{}: {cell}", row["target"]);
+                    assert!(push["waypoints"].as_u64().unwrap() >= 2, "{cell}");
+                    assert!(push["time"].as_f64().unwrap() > 0.0, "{cell}");
+                }
+                _ => assert!(push.is_null(), "{}: {cell}", row["target"]),
+            }
+        }
+    }
+    let rect = doc["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["target"] == "rectangle")
+        .unwrap();
+    assert_eq!(rect["cells"][0]["omega"], 0.5);
+    assert_eq!(rect["cells"][0]["certified"], "escapes");
+    assert!(escapes >= 1);
+    let text = caging(&["table2", "--trials", "1"]).stdout;
+    assert!(text.contains("  pushed"), "{text}");
+}

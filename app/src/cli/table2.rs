@@ -51,6 +51,9 @@ pub struct Certified {
     pub target: String,
     /// Verdict name per ω (`caged`, `escapes`, `undecided`).
     pub verdicts: Vec<String>,
+    /// Per ω: for a certified escape, the physics outcome of the scripted push along its path
+    /// (`escaped`, or `stalled` when rapier's contacts blocked it); `None` otherwise.
+    pub pushes: Vec<Option<ScriptedPush>>,
     /// `ω*` (`None` when the plan is not certified caged at contact).
     pub omega_star: Option<f64>,
     /// `d*` and `d_t` (m).
@@ -59,11 +62,23 @@ pub struct Certified {
     pub d_t: Option<f64>,
 }
 
+/// The physics outcome of a scripted push along a certified escape path.
+#[derive(Clone, Debug)]
+pub struct ScriptedPush {
+    /// `escaped` or `stalled` (blocked).
+    pub outcome: &'static str,
+    /// Simulated time of the escape, or of the end of the push.
+    pub time: f64,
+    /// Waypoints of the path.
+    pub waypoints: usize,
+}
+
 /// The certified column of Table 2: plans each target as `table2` does (same parameters, so the
 /// same fingers) and verifies every ω cell's start and the contact margins.
 pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliError> {
     use caging_planner::report::{verify_plan, verify_report, VerifyInput};
-    use caging_planner::verify::{Pose, TrueObject, VerifyParams};
+    use caging_planner::replay::{push_along_path, ReplayOutcome, ReplayParams, ReplaySetup};
+    use caging_planner::verify::{Pose, TrueObject, Verdict, VerifyParams};
     let plan_params = caging_planner::plan::PlanParams {
         finger_radius: params.replay.finger_radius,
         ..params.plan.clone()
@@ -83,7 +98,9 @@ pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliErro
                 .plan()
                 .ok_or_else(|| CliError::failure(format!("{}: no plan", shape.name())))?;
             let object = TrueObject::new(shape);
+            let setup = ReplaySetup::from_report(&report).map_err(replay_error)?;
             let mut verdicts = Vec::new();
+            let mut pushes = Vec::new();
             for &w in &params.omegas {
                 let fingers: Vec<Vec2> = plan
                     .fingers
@@ -101,11 +118,32 @@ pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliErro
                 let r = verify_report(&input, &vp, &mut ())
                     .map_err(|e| CliError::failure(format!("{}: verify: {e}", shape.name())))?;
                 verdicts.push(r.json.verdict);
+                pushes.push(match &r.verification.verdict {
+                    Verdict::Escapes { path } => {
+                        let replay = ReplayParams {
+                            omega: w,
+                            ..params.replay.clone()
+                        };
+                        let res = push_along_path(&setup, &replay, &object, path, &mut ())
+                            .map_err(replay_error)?;
+                        let time = match res.outcome {
+                            ReplayOutcome::Escaped { time, .. } => time,
+                            _ => res.sim_time,
+                        };
+                        Some(ScriptedPush {
+                            outcome: res.outcome.name(),
+                            time,
+                            waypoints: path.len(),
+                        })
+                    }
+                    _ => None,
+                });
             }
             let j = verified.map(|v| v.json);
             Ok(Certified {
                 target: shape.name().to_string(),
                 verdicts,
+                pushes,
                 omega_star: j.as_ref().and_then(|j| j.omega_star),
                 d_star: j.as_ref().and_then(|j| j.d_star),
                 d_t: j.as_ref().and_then(|j| j.d_t),
@@ -157,6 +195,17 @@ pub fn table2_text(rows: &[Table2Row], params: &Table2Params, certified: &[Certi
                 s.push_str(&format!("{:>13}", format!("{v}     ")));
             }
             s.push('\n');
+            if c.pushes.iter().any(Option::is_some) {
+                s.push_str(&format!("{:<12}{:>8}{:>9} ", "  pushed", "", ""));
+                for p in &c.pushes {
+                    let text = p.as_ref().map_or("-", |p| match p.outcome {
+                        "escaped" => "out",
+                        _ => "blocked",
+                    });
+                    s.push_str(&format!("{:>13}", format!("{text}     ")));
+                }
+                s.push('\n');
+            }
         }
         if let Some((_, b, passes)) = PAPER_TABLE2.iter().find(|(t, _, _)| *t == row.target) {
             s.push_str(&format!("{:<12}{:>8}{:>9.4} ", "  paper", "", b));
@@ -192,6 +241,11 @@ pub fn table2_json(rows: &[Table2Row], certified: &[Certified]) -> Value {
                     "success_rate": cell.tally.success_rate(),
                     "trials": cell.tally.trials,
                     "certified": c.and_then(|c| c.verdicts.get(k)),
+                    "scripted_push": c.and_then(|c| c.pushes.get(k)).and_then(|p| p.as_ref()).map(|p| json!({
+                        "outcome": p.outcome,
+                        "time": p.time,
+                        "waypoints": p.waypoints,
+                    })),
                 })).collect::<Vec<_>>(),
             })
         }).collect::<Vec<_>>(),

@@ -37,9 +37,11 @@
 pub mod disturb;
 pub mod experiment;
 pub mod render;
+pub mod scripted;
 mod world;
 
 pub use disturb::{Disturbance, PerceptionError, Probe, ProbeParams};
+pub use scripted::push_along_path;
 
 use crate::input::Shape;
 use crate::kernel::Vec2;
@@ -279,6 +281,9 @@ pub enum ReplayProblem {
     /// A replay needs at least two fingers.
     #[error("{0} fingers cannot cage anything")]
     TooFewFingers(usize),
+    /// A scripted path with no waypoint or a non-finite pose (its waypoint count).
+    #[error("an escape path needs at least one finite waypoint (got {0} waypoints, or a non-finite one)")]
+    BadPath(usize),
     /// The experiment needs a metric shape.
     #[error("{shape}: the resolution experiment needs metric units (m, cm, mm), not {units}")]
     NotMetric {

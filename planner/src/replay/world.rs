@@ -9,6 +9,8 @@ use crate::input::{Outline, Shape};
 use crate::kernel::TIME_TOL;
 use crate::kernel::{signed_area, Vec2};
 use crate::recorder::{Recorder, ReplayFrame};
+use crate::verify::{Pose as VPose, TrueObject};
+use super::scripted::{TimedPath, SERVO_SPEED_LIMIT};
 use parry2d::shape::{Ball, Compound, TriMesh};
 use rapier2d::prelude::{
     ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
@@ -287,6 +289,121 @@ impl World {
             let b = &mut self.pw.bodies[self.object];
             b.set_linvel(b.linvel() + rv(dv), true);
             b.set_angvel(b.angvel() + dw, true);
+        }
+    }
+
+    /// Puts the object at the verifier's `pose` of `object` (the same shape, unscaled), at rest.
+    pub(super) fn set_pose_of(&mut self, object: &TrueObject, pose: VPose) {
+        let (t, a) = self.body_pose_of(object, pose);
+        let b = &mut self.pw.bodies[self.object];
+        b.set_position(Pose::new(rv(t), a), true);
+        b.set_linvel(RVec::ZERO, true);
+        b.set_angvel(0.0, true);
+        self.initial_pose = (t, a);
+    }
+
+    /// The body pose (centroid position, angle) of the verifier's `pose`: the verifier turns
+    /// about its reference point `c`, the body about its centroid.
+    fn body_pose_of(&self, object: &TrueObject, pose: VPose) -> (Vec2, f64) {
+        (object.place(pose, self.model.centroid), pose.theta)
+    }
+
+    /// The scripted push of [`super::scripted`]: fingers held still, the object driven along
+    /// `path` at the contraction speed by a clamped velocity servo, judged as a replay.
+    pub(super) fn run_scripted(
+        &mut self,
+        params: &ReplayParams,
+        object: &TrueObject,
+        path: &TimedPath,
+        rec: &mut dyn Recorder,
+    ) -> ReplayResult {
+        let dt = params.dt;
+        let speed = params.contraction_speed;
+        let rho = path.rho();
+        let limit = SERVO_SPEED_LIMIT * speed;
+        let end_time = path.length() / speed + params.settle_time;
+        let max_steps = (end_time / dt).ceil() as usize;
+        let mut frames = Vec::new();
+        let keep = |f: ReplayFrame, frames: &mut Vec<ReplayFrame>, rec: &mut dyn Recorder| {
+            rec.replay_frame(&f);
+            frames.push(f);
+        };
+        keep(self.frame(0.0), &mut frames, rec);
+        let mut rotation = 0.0;
+        let mut prev_angle = self.initial_pose.1;
+        let mut escaped_at = None;
+        let mut steps = 0;
+        while steps < max_steps {
+            let t = steps as f64 * dt;
+            let (target, angle_target) = self.body_pose_of(object, path.at(speed * (t + dt)));
+            let (pos, _) = self.object_pose();
+            // The unwrapped angle: rapier's is in (−π, π], the path's is not.
+            let angle = self.initial_pose.1 + rotation;
+            let mut v = (target - pos) / dt;
+            let mut w = (angle_target - angle) / dt;
+            let measure = v.norm() + rho * w.abs();
+            if measure > limit {
+                v *= limit / measure;
+                w *= limit / measure;
+            }
+            let b = &mut self.pw.bodies[self.object];
+            b.set_linvel(rv(v), true);
+            b.set_angvel(w, true);
+            self.pw.step();
+            steps += 1;
+            let time = steps as f64 * dt;
+            let (_, a) = self.object_pose();
+            rotation += (a - prev_angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            prev_angle = a;
+            if hulls_disjoint(&self.object_outline(), &self.finger_centres()) {
+                escaped_at = Some(time);
+                break;
+            }
+            if params.record_every > 0 && steps % params.record_every == 0 {
+                keep(self.frame(time), &mut frames, rec);
+            }
+        }
+        let time = steps as f64 * dt;
+        if frames.last().is_none_or(|f| f.time != time) {
+            keep(self.frame(time), &mut frames, rec);
+        }
+        let (centre, angle) = self.object_pose();
+        let displacement = (centre - self.initial_pose.0).norm();
+        let in_contact: Vec<bool> = self
+            .fingers
+            .iter()
+            .map(|f| self.gap(f.centre()) <= params.contact_tolerance)
+            .collect();
+        let outcome = match escaped_at {
+            Some(time) => ReplayOutcome::Escaped {
+                displacement,
+                rotation,
+                time,
+            },
+            None => ReplayOutcome::Stalled {
+                displacement,
+                rotation,
+            },
+        };
+        ReplayResult {
+            outcome,
+            frames,
+            final_pose: (centre, angle),
+            initial_pose: self.initial_pose,
+            disturbance: Disturbance {
+                translation: Vec2::zeros(),
+                rotation: 0.0,
+                scale: 0.0,
+                probes: Vec::new(),
+            },
+            fingers_start: self.fingers_start.clone(),
+            fingers_final: self.finger_centres(),
+            shifted_fingers: self.shifted.clone(),
+            in_contact,
+            margin: self.margin,
+            sim_time: time,
+            steps,
         }
     }
 
