@@ -625,7 +625,12 @@ mod tests {
                 if name == "min_fingers" {
                     q.max_fingers = q.max_fingers.max(v);
                 }
-                assert_eq!(q.problems().is_empty(), ok, "{name} = {v}: {:?}", q.problems());
+                assert_eq!(
+                    q.problems().is_empty(),
+                    ok,
+                    "{name} = {v}: {:?}",
+                    q.problems()
+                );
             }
         }
     }

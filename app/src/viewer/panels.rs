@@ -208,8 +208,8 @@ pub fn params3d_panel(ui: &mut Ui, p: &mut SpatialParams) -> bool {
     let before = p.clone();
     ui.heading("3D parameters");
     let pivots = p.pivots.count;
-    let ga_runs = (p.min_fingers..=p.max_fingers)
-        .any(|n| p.solver.resolve(pivots, n) == SpatialSolver::Ga);
+    let ga_runs =
+        (p.min_fingers..=p.max_fingers).any(|n| p.solver.resolve(pivots, n) == SpatialSolver::Ga);
     tunable_groups(ui, "params3d", p.tunables(), |group| {
         group == "plan" || group == "τ" || (group == "GA" && ga_runs)
     });
@@ -239,12 +239,14 @@ fn tunable_groups(
             .id_salt((salt, group))
             .default_open(open(group))
             .show(ui, |ui| {
-                egui::Grid::new((salt, group)).num_columns(2).show(ui, |ui| {
-                    for t in list {
-                        tunable_row(ui, t);
-                        ui.end_row();
-                    }
-                });
+                egui::Grid::new((salt, group))
+                    .num_columns(2)
+                    .show(ui, |ui| {
+                        for t in list {
+                            tunable_row(ui, t);
+                            ui.end_row();
+                        }
+                    });
             });
     }
 }

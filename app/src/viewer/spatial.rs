@@ -25,9 +25,7 @@ use super::stepper::ViewStage;
 use super::view3d::{Face3, Scene3d, View3d};
 use caging_planner::search::ga::{GenerationReport, Phase};
 use caging_planner::search::CancelFlag;
-use caging_planner::spatial::etplanning::{
-    plan_spatial_with_problem, SpatialParams, SpatialPlan,
-};
+use caging_planner::spatial::etplanning::{plan_spatial_with_problem, SpatialParams, SpatialPlan};
 use caging_planner::spatial::evaluation::{SetEvaluation3, Verdict};
 use caging_planner::spatial::margin::SpatialProblem;
 use caging_planner::spatial::mesh::Solid;
@@ -346,7 +344,15 @@ fn generations(
             Some(m) => format!("best set's certified margin b = {m:.6}"),
             None => format!("best set not certified: {}", verdict(&e.verdict)),
         });
-        faces(ui, space, &e.faces.iter().map(|f| (f.fingers, f.depth, f.point)).collect::<Vec<_>>(), commands);
+        faces(
+            ui,
+            space,
+            &e.faces
+                .iter()
+                .map(|f| (f.fingers, f.depth, f.point))
+                .collect::<Vec<_>>(),
+            commands,
+        );
     }
     let line: Vec<[f64; 2]> = a
         .generations
@@ -420,7 +426,11 @@ fn plan_summary(ui: &mut Ui, space: &Space, a: &SpatialAnalysis, commands: &mut 
         }
     });
     ui.separator();
-    let list: Vec<_> = r.faces.iter().map(|f| (f.fingers, f.depth, f.point)).collect();
+    let list: Vec<_> = r
+        .faces
+        .iter()
+        .map(|f| (f.fingers, f.depth, f.point))
+        .collect();
     faces(ui, space, &list, commands);
 }
 
@@ -434,7 +444,10 @@ fn faces(
     ui.strong(format!("finger hull: {} faces (click one)", list.len()));
     for (i, (f, depth, _)) in list.iter().enumerate() {
         let on = space.view.selected == Some(i);
-        let text = format!("face {i}: fingers {} {} {}, t = {depth:.6}", f[0], f[1], f[2]);
+        let text = format!(
+            "face {i}: fingers {} {} {}, t = {depth:.6}",
+            f[0], f[1], f[2]
+        );
         if ui.selectable_label(on, text).clicked() {
             commands.push(Command::SelectFace((!on).then_some(i)));
         }

@@ -130,7 +130,12 @@ impl Scene3d {
     /// The same object with other fingers: `fingers` (centres), the finger hull's `edges` and
     /// `faces` (from [`caging_planner::spatial::margin::SpatialProblem::evaluate`] of a set,
     /// e.g. a GA generation's best).
-    pub fn with_fingers(&self, fingers: Vec<Vec3>, edges: Vec<[usize; 2]>, faces: Vec<Face3>) -> Self {
+    pub fn with_fingers(
+        &self,
+        fingers: Vec<Vec3>,
+        edges: Vec<[usize; 2]>,
+        faces: Vec<Face3>,
+    ) -> Self {
         Self {
             fingers,
             finger_edges: edges,

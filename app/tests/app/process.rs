@@ -198,10 +198,7 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     let gl = [("WGPU_BACKEND", "gl")];
     let png = dir.join("duck.png");
     let duck = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/meshes/duck.obj");
-    let out = run_process(
-        &["view", duck, "--screenshot", png.to_str().unwrap()],
-        &gl,
-    );
+    let out = run_process(&["view", duck, "--screenshot", png.to_str().unwrap()], &gl);
     assert_eq!(out.code, 0, "{}", out.stderr);
     let img = image::open(&png).expect("a PNG").to_rgba8();
     let (w, h) = (img.width(), img.height());
@@ -234,9 +231,19 @@ fn view_mesh_screenshot_renders_the_3d_view() {
         }
     }
     let area = ((x1 - x0) * (y1 - y0)) as usize;
-    assert!(background > area / 10, "the 3D view's background: {background} of {area}");
-    assert!(background < area * 95 / 100, "not blank: {background} of {area}");
-    assert!(greys.len() >= 20, "a shaded object: {} grey levels", greys.len());
+    assert!(
+        background > area / 10,
+        "the 3D view's background: {background} of {area}"
+    );
+    assert!(
+        background < area * 95 / 100,
+        "not blank: {background} of {area}"
+    );
+    assert!(
+        greys.len() >= 20,
+        "a shaded object: {} grey levels",
+        greys.len()
+    );
     assert!(coloured > 50, "fingers and hull in colour: {coloured}");
     assert!(finger_pixels > 100, "the fingers' colours: {finger_pixels}");
     // A mesh with no volume: exit 2, one line naming the file, no PNG.
@@ -244,7 +251,12 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let bad = dir.join("bad.png");
     let out = run_process(
-        &["view", flat.to_str().unwrap(), "--screenshot", bad.to_str().unwrap()],
+        &[
+            "view",
+            flat.to_str().unwrap(),
+            "--screenshot",
+            bad.to_str().unwrap(),
+        ],
         &gl,
     );
     assert_eq!(out.code, 2, "{}", out.stderr);

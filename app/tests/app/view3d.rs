@@ -177,20 +177,23 @@ fn the_viewers_generations_are_the_ga_runs_reports_and_end_at_the_plan() {
             && x.best_margin.to_bits() == y.best_margin.to_bits()
     };
     assert!(same(&run.report(), &gens[0]), "generation 0");
-    let first_phase = 1 + gens[1..]
-        .iter()
-        .take_while(|r| r.generation > 0)
-        .count();
+    let first_phase = 1 + gens[1..].iter().take_while(|r| r.generation > 0).count();
     assert!(first_phase > 2);
     for (k, g) in gens.iter().enumerate().take(first_phase).skip(1) {
         assert!(same(&run.step(), g), "generation {k}");
     }
     // The last generation's best is the plan's set, and equals an independent plan_spatial's.
     let plan = plan_spatial(&solid, &params, &mut ()).unwrap();
-    let r = plan.result.as_ref().expect("the duck is caged at 60 pivots");
+    let r = plan
+        .result
+        .as_ref()
+        .expect("the duck is caged at 60 pivots");
     let set: Vec<usize> = r.fingers.iter().map(|f| f.pivot).collect();
     assert_eq!(gens.last().unwrap().best, set);
-    assert_eq!(a.plan.result.as_ref().unwrap().margin.to_bits(), r.margin.to_bits());
+    assert_eq!(
+        a.plan.result.as_ref().unwrap().margin.to_bits(),
+        r.margin.to_bits()
+    );
     assert!(matches!(
         gens.last().unwrap().phase,
         Phase::MinScatter { .. }
@@ -218,7 +221,12 @@ fn viewer(stage: ViewStage) -> Harness<'static, ViewerApp> {
 /// Runs frames until the background 3D plan has been installed.
 fn wait_for_plan(h: &mut Harness<'static, ViewerApp>) {
     let start = std::time::Instant::now();
-    while h.state().busy() || h.state().space.as_ref().is_some_and(|s| s.analysis.is_none()) {
+    while h.state().busy()
+        || h.state()
+            .space
+            .as_ref()
+            .is_some_and(|s| s.analysis.is_none())
+    {
         assert!(
             start.elapsed().as_secs() < 300,
             "the 3D plan did not finish"
@@ -248,7 +256,14 @@ fn a_3d_asset_is_planned_stepped_and_its_faces_selected_in_the_viewer() {
     {
         let space = h.state().space.as_ref().unwrap();
         assert_eq!(space.source, ShapeSource::File(duck_path()));
-        let shown = space.analysis.as_ref().unwrap().plan.result.as_ref().unwrap();
+        let shown = space
+            .analysis
+            .as_ref()
+            .unwrap()
+            .plan
+            .result
+            .as_ref()
+            .unwrap();
         assert_eq!(shown.margin.to_bits(), r.margin.to_bits());
         assert_eq!(shown.fingers, r.fingers);
     }
@@ -260,7 +275,16 @@ fn a_3d_asset_is_planned_stepped_and_its_faces_selected_in_the_viewer() {
     // The search stage: the GA's generations, from the last (the plan's) back to the first.
     h.get_by_label("search").click();
     h.run_steps(2);
-    let gens = h.state().space.as_ref().unwrap().analysis.as_ref().unwrap().generations.clone();
+    let gens = h
+        .state()
+        .space
+        .as_ref()
+        .unwrap()
+        .analysis
+        .as_ref()
+        .unwrap()
+        .generations
+        .clone();
     let last = gens.len() - 1;
     let check = |h: &mut Harness<'static, ViewerApp>, g: usize| {
         let space = h.state().space.as_ref().unwrap();
@@ -268,8 +292,14 @@ fn a_3d_asset_is_planned_stepped_and_its_faces_selected_in_the_viewer() {
         let shown = space.shown().expect("a scene");
         let pivots = &space.analysis.as_ref().unwrap().plan.pivots;
         let fingers: Vec<Vec3> = gens[g].best.iter().map(|&i| pivots[i].position).collect();
-        assert_eq!(shown.scene.fingers, fingers, "the view shows generation {g}'s best");
-        h.get_by_label_contains(&format!("generation {g} of {last}: {} fingers", gens[g].fingers));
+        assert_eq!(
+            shown.scene.fingers, fingers,
+            "the view shows generation {g}'s best"
+        );
+        h.get_by_label_contains(&format!(
+            "generation {g} of {last}: {} fingers",
+            gens[g].fingers
+        ));
         h.get_by_label_contains(&format!("best margin {:.6}", gens[g].best_margin));
     };
     check(&mut h, last);
@@ -320,14 +350,19 @@ fn a_bad_mesh_shows_its_error_and_keeps_the_current_target() {
     )
     .unwrap();
     let truncated = dir.join("truncated.stl");
-    std::fs::write(&truncated, b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0").unwrap();
+    std::fs::write(
+        &truncated,
+        b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0",
+    )
+    .unwrap();
     let mut h = viewer(ViewStage::Plan);
     h.state_mut()
         .queue(Command::Open(ShapeSource::Solid("box".into())));
     h.run_steps(1);
     wait_for_plan(&mut h);
     for (path, name) in [(&flat, "flat.obj"), (&truncated, "truncated.stl")] {
-        h.state_mut().queue(Command::Open(ShapeSource::File(path.clone())));
+        h.state_mut()
+            .queue(Command::Open(ShapeSource::File(path.clone())));
         h.run_steps(3);
         let status = h.state().status.clone().expect("a status");
         assert!(status.error, "{status:?}");
@@ -348,7 +383,16 @@ fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
         .queue(Command::Open(ShapeSource::Solid("box".into())));
     h.run_steps(1);
     wait_for_plan(&mut h);
-    let before = h.state().space.as_ref().unwrap().analysis.as_ref().unwrap().plan.clone();
+    let before = h
+        .state()
+        .space
+        .as_ref()
+        .unwrap()
+        .analysis
+        .as_ref()
+        .unwrap()
+        .plan
+        .clone();
     // A GA that never stops by itself: only Esc can end it.
     let params = &mut h.state_mut().settings.params3d;
     params.ga.generations = 1_000_000_000;
@@ -361,10 +405,17 @@ fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
     assert!(!h.state().busy());
     h.get_by_label_contains("planning cancelled");
     let space = h.state().space.as_ref().unwrap();
-    assert_eq!(space.analysis.as_ref().unwrap().plan, before, "the previous plan stays");
+    assert_eq!(
+        space.analysis.as_ref().unwrap().plan,
+        before,
+        "the previous plan stays"
+    );
     let start = std::time::Instant::now();
     while h.state().cancelled_plan_stopped() != Some(true) {
-        assert!(start.elapsed().as_secs() < 120, "the cancelled GA kept running");
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the cancelled GA kept running"
+        );
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }

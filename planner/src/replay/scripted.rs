@@ -114,7 +114,9 @@ pub fn push_along_path(
     }
     let finite = |p: &Pose| p.x.is_finite() && p.y.is_finite() && p.theta.is_finite();
     if path.is_empty() || !path.iter().all(finite) {
-        return Err(ReplayError::Params(vec![ReplayProblem::BadPath(path.len())]));
+        return Err(ReplayError::Params(vec![ReplayProblem::BadPath(
+            path.len(),
+        )]));
     }
     let still = Disturbance {
         translation: crate::kernel::Vec2::zeros(),

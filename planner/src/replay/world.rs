@@ -1,6 +1,7 @@
 //! The rapier scene of one replay: the object body, the finger discs, and the stepping loop
 //! (steps 1–5 of the module doc of [`super`]).
 
+use super::scripted::{TimedPath, SERVO_SPEED_LIMIT};
 use super::{
     hulls_disjoint, Disturbance, ReplayError, ReplayOutcome, ReplayParams, ReplayResult,
     ReplaySetup,
@@ -10,7 +11,6 @@ use crate::kernel::TIME_TOL;
 use crate::kernel::{signed_area, Vec2};
 use crate::recorder::{Recorder, ReplayFrame};
 use crate::verify::{Pose as VPose, TrueObject};
-use super::scripted::{TimedPath, SERVO_SPEED_LIMIT};
 use parry2d::shape::{Ball, Compound, TriMesh};
 use rapier2d::prelude::{
     ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,

@@ -359,7 +359,10 @@ mod tests {
         let mut rec = CancelAfter { after: 5, seen: 0 };
         let err = plan_spatial(&cube, &ga, &mut rec).unwrap_err();
         assert!(matches!(err, SpatialPlanError::Cancelled), "{err}");
-        assert_eq!(rec.seen, 5, "stopped at the first poll after the fifth generation");
+        assert_eq!(
+            rec.seen, 5,
+            "stopped at the first poll after the fifth generation"
+        );
         let exhaustive = SpatialParams {
             pivots: PivotParams {
                 count: 300,
