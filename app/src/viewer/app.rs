@@ -654,7 +654,12 @@ impl ViewerApp {
                         .and_then(|t| export::write_atomic(&path, t.as_bytes()))
                 }
                 (ExportKind::PlanJson, None) => Err("there is no plan to export".into()),
-                _ => Err("3D targets export their plan JSON only".into()),
+                (ExportKind::Recording, _) => {
+                    export::export_recording3d(&space.solid, &self.settings.params3d, &path)
+                }
+                (ExportKind::CanvasPng, _) => {
+                    Err("3D targets export their plan JSON and recording".into())
+                }
             };
             return match result {
                 Ok(()) => self.info(format!("wrote {}", path.display())),
@@ -886,11 +891,19 @@ impl ViewerApp {
                         ui.text_edit_singleline(&mut self.export_folder)
                             .labelled_by(l.id);
                     });
-                    if ui.button("Plan JSON (caging.plan3d/1)").clicked() {
-                        let path = PathBuf::from(&self.export_folder)
-                            .join(format!("{}.plan3d.json", space.solid.name()));
-                        commands.push(Command::Export(ExportKind::PlanJson, path));
-                    }
+                    let path = |ext: &str| {
+                        PathBuf::from(&self.export_folder)
+                            .join(format!("{}.{ext}", space.solid.name()))
+                    };
+                    ui.horizontal_wrapped(|ui| {
+                        if ui.button("Plan JSON (caging.plan3d/1)").clicked() {
+                            commands
+                                .push(Command::Export(ExportKind::PlanJson, path("plan3d.json")));
+                        }
+                        if ui.button("Recording .rrd").clicked() {
+                            commands.push(Command::Export(ExportKind::Recording, path("rrd")));
+                        }
+                    });
                 });
             });
         let show_timings = self.session.show_timings;

@@ -49,6 +49,19 @@ pub fn export_recording(shape: &Shape, params: &PlanParams, path: &Path) -> Resu
     rec.finish().map_err(|e| e.to_string())
 }
 
+/// Plans `solid` again with a Rerun recorder and writes the 3D recording (`world/object`,
+/// `world/fingers`, `world/finger_hull`, the certificate surface, the GA's scalars), atomically.
+pub fn export_recording3d(
+    solid: &caging_planner::spatial::mesh::Solid,
+    params: &caging_planner::spatial::etplanning::SpatialParams,
+    path: &Path,
+) -> Result<(), String> {
+    let mut rec = RrdRecorder::create(path, "caging_plan3d").map_err(|e| e.to_string())?;
+    caging_planner::spatial::etplanning::plan_spatial(solid, params, &mut rec)
+        .map_err(|e| e.to_string())?;
+    rec.finish().map_err(|e| e.to_string())
+}
+
 /// Crops `image` (the whole window) to `rect` (points) and writes it as PNG.
 pub fn export_png(
     image: &egui::ColorImage,

@@ -419,3 +419,56 @@ fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }
+
+/// A 3D target's exports: the plan JSON (`caging.plan3d/1`, the margin shown) and the 3D
+/// recording (read back with Rerun's reader).
+#[test]
+fn a_3d_plan_exports_its_json_and_recording() {
+    let dir = crate::TempDir::new("export3d");
+    let mut h = viewer(ViewStage::Plan);
+    // The 3D defaults (200 pivots): the box is caged.
+    h.state_mut().settings.params3d = SpatialParams::default();
+    h.state_mut()
+        .queue(Command::Open(ShapeSource::Solid("box".into())));
+    h.run_steps(1);
+    wait_for_plan(&mut h);
+    let margin = h
+        .state()
+        .space
+        .as_ref()
+        .unwrap()
+        .analysis
+        .as_ref()
+        .unwrap()
+        .plan
+        .result
+        .as_ref()
+        .unwrap()
+        .margin;
+    let (json, rrd) = (dir.join("box.plan3d.json"), dir.join("box.rrd"));
+    h.state_mut().queue(Command::Export(
+        caging_app::viewer::export::ExportKind::PlanJson,
+        json.clone(),
+    ));
+    h.state_mut().queue(Command::Export(
+        caging_app::viewer::export::ExportKind::Recording,
+        rrd.clone(),
+    ));
+    h.run_steps(2);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["schema"], "caging.plan3d/1");
+    assert_eq!(v["result"]["margin"].as_f64(), Some(margin));
+    let rec = crate::rrd::Recording::read(&rrd).expect("a recording");
+    assert!(
+        rec.entities().contains("world/object"),
+        "{:?}",
+        rec.entities()
+    );
+    assert!(rec.entities().contains("world/fingers"));
+    assert_eq!(
+        dir.files(),
+        ["box.plan3d.json", "box.rrd"],
+        "no temporary files"
+    );
+}
