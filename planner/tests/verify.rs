@@ -598,3 +598,122 @@ fn an_escape_is_certified_from_a_start_at_contact() {
     let out = verify::verify(&obj, &f4, r, Pose::default(), &p).unwrap();
     assert!(out.verdict.is_caged(), "{:?}", out.verdict);
 }
+
+/// Consistency with physics (issue 9): across seeded finger sets — the planned fingers of the
+/// Table 2 targets and of a concave letter, each finger pushed out by its own seeded offset
+/// `ω_k b` (`ω_k ∈ [0, 0.8]`), straddling every target's `ω*` — a start the verifier certifies
+/// as *caged* never escapes in the rapier replay while the fingers hold it and seeded escape
+/// probes (impulses up to 0.3 m/s and 6 rad/s, eight per trial, three trials each) push the
+/// object. The fingers do not contract (the replay ends with the hold), so the physics tests
+/// exactly the configuration that was certified. The test also needs both verdicts to occur
+/// (so it cannot pass vacuously) and checks that physics finds some of the certified escapes.
+#[test]
+fn a_certified_caged_start_never_escapes_under_rapier_probes() {
+    use caging_planner::input::builtin;
+    use caging_planner::plan::{plan, PlanParams};
+    use caging_planner::replay::{
+        replay_setup, FingerTarget, PerceptionError, ProbeParams, ReplayParams, ReplaySetup,
+    };
+    let r = 0.01;
+    let letter = {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../assets/shapes/dejavu_L.json");
+        let s = load_shape(&path).unwrap();
+        // Metres, about 0.1 m: the replay's defaults are for objects of that size.
+        let outer = s.outer_polygon(0);
+        let (lo, hi) = outer.iter().fold((outer[0], outer[0]), |(lo, hi), p| {
+            (lo.inf(p), hi.sup(p))
+        });
+        let k = 0.1 / (hi - lo).max();
+        let c = (lo + hi) / 2.0;
+        Shape::polygon("L", "m", outer.iter().map(|p| (p - c) * k).collect()).unwrap()
+    };
+    let shapes = [
+        builtin::rectangle(),
+        builtin::cylinder(),
+        builtin::polygon(),
+        letter,
+    ];
+    let hold = ReplayParams {
+        omega: 0.0,
+        finger_radius: r,
+        hold_time: 2.0,
+        max_time: 2.0,
+        error: PerceptionError::none(),
+        probes: ProbeParams {
+            hold_probes: 8,
+            contract_probes: 0,
+            ..ProbeParams::default()
+        },
+        record_every: 0,
+        ..ReplayParams::default()
+    };
+    let vp = VerifyParams::default();
+    let mut rng = Rng::new(2026);
+    let (mut caged, mut escapes, mut physics_escapes) = (0, 0, 0);
+    for shape in &shapes {
+        let report = plan(
+            shape,
+            &PlanParams {
+                finger_radius: r,
+                ..PlanParams::default()
+            },
+        )
+        .unwrap();
+        let p = report.plan().expect("a plan");
+        let obj = TrueObject::new(shape);
+        for _ in 0..12 {
+            let centres: Vec<Vec2> = p
+                .fingers
+                .iter()
+                .map(|f| f.position + f.normal * (rng.uniform(0.0, 0.8) * p.margin))
+                .collect();
+            let out = verify::verify(&obj, &centres, r, Pose::default(), &vp).unwrap();
+            // The replay puts finger k at `contact + (r + ω b) n`; with ω = 0 that is the
+            // verified centre when `contact = centre − r n`.
+            let setup = ReplaySetup {
+                shape: shape.clone(),
+                fingers: centres
+                    .iter()
+                    .zip(&p.fingers)
+                    .map(|(c, f)| FingerTarget {
+                        contact: c - f.normal * r,
+                        normal: f.normal,
+                    })
+                    .collect(),
+                margin: p.margin,
+            };
+            let trials: Vec<bool> = (0..3)
+                .map(|t| {
+                    let params = ReplayParams {
+                        seed: rng.next_u64() ^ t,
+                        ..hold.clone()
+                    };
+                    let res = replay_setup(&setup, &params, &mut ()).unwrap();
+                    for (a, b) in res.fingers_start.iter().zip(&centres) {
+                        assert!((a - b).norm() < 1e-12, "{}: {a} vs {b}", shape.name());
+                    }
+                    res.outcome.escaped()
+                })
+                .collect();
+            match out.verdict {
+                Verdict::Caged => {
+                    caged += 1;
+                    assert!(
+                        trials.iter().all(|&e| !e),
+                        "{}: certified caged but escaped in rapier: {centres:?}",
+                        shape.name()
+                    );
+                }
+                Verdict::Escapes { .. } => {
+                    escapes += 1;
+                    physics_escapes += usize::from(trials.iter().any(|&e| e));
+                }
+                _ => {}
+            }
+        }
+    }
+    eprintln!("certified caged {caged}, escapes {escapes}; physics found {physics_escapes}");
+    assert!(caged >= 10 && escapes >= 5, "caged {caged}, escapes {escapes}");
+    assert!(physics_escapes >= 1, "probes found none of {escapes} escapes");
+}
