@@ -638,9 +638,19 @@ fn a_certified_escape_path_pushes_the_object_out_and_a_blocked_path_does_not() {
         .map(|f| f.position + f.normal * (omega * plan.margin))
         .collect();
     let object = TrueObject::new(&shape);
-    let v = verify(&object, &fingers, r, Pose::default(), &VerifyParams::default()).unwrap();
+    let v = verify(
+        &object,
+        &fingers,
+        r,
+        Pose::default(),
+        &VerifyParams::default(),
+    )
+    .unwrap();
     let Verdict::Escapes { path } = &v.verdict else {
-        panic!("ω = 1/2 must be a certified escape, got {}", v.verdict.name());
+        panic!(
+            "ω = 1/2 must be a certified escape, got {}",
+            v.verdict.name()
+        );
     };
     assert!(
         path.iter().any(|p| p.theta.abs() > 0.05),

@@ -616,14 +616,14 @@ fn a_certified_caged_start_never_escapes_under_rapier_probes() {
     };
     let r = 0.01;
     let letter = {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../assets/shapes/dejavu_L.json");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes/dejavu_L.json");
         let s = load_shape(&path).unwrap();
         // Metres, about 0.1 m: the replay's defaults are for objects of that size.
         let outer = s.outer_polygon(0);
-        let (lo, hi) = outer.iter().fold((outer[0], outer[0]), |(lo, hi), p| {
-            (lo.inf(p), hi.sup(p))
-        });
+        let (lo, hi) = outer
+            .iter()
+            .fold((outer[0], outer[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         let k = 0.1 / (hi - lo).max();
         let c = (lo + hi) / 2.0;
         Shape::polygon("L", "m", outer.iter().map(|p| (p - c) * k).collect()).unwrap()
@@ -714,6 +714,12 @@ fn a_certified_caged_start_never_escapes_under_rapier_probes() {
         }
     }
     eprintln!("certified caged {caged}, escapes {escapes}; physics found {physics_escapes}");
-    assert!(caged >= 10 && escapes >= 5, "caged {caged}, escapes {escapes}");
-    assert!(physics_escapes >= 1, "probes found none of {escapes} escapes");
+    assert!(
+        caged >= 10 && escapes >= 5,
+        "caged {caged}, escapes {escapes}"
+    );
+    assert!(
+        physics_escapes >= 1,
+        "probes found none of {escapes} escapes"
+    );
 }

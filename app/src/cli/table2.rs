@@ -76,8 +76,8 @@ pub struct ScriptedPush {
 /// The certified column of Table 2: plans each target as `table2` does (same parameters, so the
 /// same fingers) and verifies every ω cell's start and the contact margins.
 pub fn table2_certified(params: &Table2Params) -> Result<Vec<Certified>, CliError> {
-    use caging_planner::report::{verify_plan, verify_report, VerifyInput};
     use caging_planner::replay::{push_along_path, ReplayOutcome, ReplayParams, ReplaySetup};
+    use caging_planner::report::{verify_plan, verify_report, VerifyInput};
     use caging_planner::verify::{Pose, TrueObject, Verdict, VerifyParams};
     let plan_params = caging_planner::plan::PlanParams {
         finger_radius: params.replay.finger_radius,

@@ -510,12 +510,7 @@ pub fn replay_setup(
     params: &ReplayParams,
     rec: &mut dyn Recorder,
 ) -> Result<ReplayResult, ReplayError> {
-    params.validate()?;
-    if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
-            setup.fingers.len(),
-        )]));
-    }
+    check_setup(setup, params)?;
     if !(setup.margin.is_finite() && setup.margin >= 0.0) {
         return Err(ReplayError::Params(vec![ReplayProblem::Negative {
             name: "margin",
@@ -537,15 +532,21 @@ pub fn replay_with_disturbance(
     disturbance: &Disturbance,
     rec: &mut dyn Recorder,
 ) -> Result<ReplayResult, ReplayError> {
+    check_setup(setup, params)?;
+    let mut sorted = disturbance.clone();
+    sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
+    run_checked(setup, params, &sorted, rec)
+}
+
+/// The checks every replay entry point makes: valid parameters and at least two fingers.
+pub(crate) fn check_setup(setup: &ReplaySetup, params: &ReplayParams) -> Result<(), ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
         return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
             setup.fingers.len(),
         )]));
     }
-    let mut sorted = disturbance.clone();
-    sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
-    run_checked(setup, params, &sorted, rec)
+    Ok(())
 }
 
 fn run_checked(

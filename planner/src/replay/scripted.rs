@@ -106,15 +106,12 @@ pub fn push_along_path(
     path: &[Pose],
     rec: &mut dyn Recorder,
 ) -> Result<ReplayResult, ReplayError> {
-    params.validate()?;
-    if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
-            setup.fingers.len(),
-        )]));
-    }
+    super::check_setup(setup, params)?;
     let finite = |p: &Pose| p.x.is_finite() && p.y.is_finite() && p.theta.is_finite();
     if path.is_empty() || !path.iter().all(finite) {
-        return Err(ReplayError::Params(vec![ReplayProblem::BadPath(path.len())]));
+        return Err(ReplayError::Params(vec![ReplayProblem::BadPath(
+            path.len(),
+        )]));
     }
     let still = Disturbance {
         translation: crate::kernel::Vec2::zeros(),

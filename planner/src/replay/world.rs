@@ -1,6 +1,7 @@
 //! The rapier scene of one replay: the object body, the finger discs, and the stepping loop
 //! (steps 1–5 of the module doc of [`super`]).
 
+use super::scripted::{TimedPath, SERVO_SPEED_LIMIT};
 use super::{
     hulls_disjoint, Disturbance, ReplayError, ReplayOutcome, ReplayParams, ReplayResult,
     ReplaySetup,
@@ -10,7 +11,6 @@ use crate::kernel::TIME_TOL;
 use crate::kernel::{signed_area, Vec2};
 use crate::recorder::{Recorder, ReplayFrame};
 use crate::verify::{Pose as VPose, TrueObject};
-use super::scripted::{TimedPath, SERVO_SPEED_LIMIT};
 use parry2d::shape::{Ball, Compound, TriMesh};
 use rapier2d::prelude::{
     ColliderBuilder, ColliderHandle, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
@@ -364,47 +364,13 @@ impl World {
                 keep(self.frame(time), &mut frames, rec);
             }
         }
-        let time = steps as f64 * dt;
-        if frames.last().is_none_or(|f| f.time != time) {
-            keep(self.frame(time), &mut frames, rec);
-        }
-        let (centre, angle) = self.object_pose();
-        let displacement = (centre - self.initial_pose.0).norm();
-        let in_contact: Vec<bool> = self
-            .fingers
-            .iter()
-            .map(|f| self.gap(f.centre()) <= params.contact_tolerance)
-            .collect();
-        let outcome = match escaped_at {
-            Some(time) => ReplayOutcome::Escaped {
-                displacement,
-                rotation,
-                time,
-            },
-            None => ReplayOutcome::Stalled {
-                displacement,
-                rotation,
-            },
+        let still = Disturbance {
+            translation: Vec2::zeros(),
+            rotation: 0.0,
+            scale: 0.0,
+            probes: Vec::new(),
         };
-        ReplayResult {
-            outcome,
-            frames,
-            final_pose: (centre, angle),
-            initial_pose: self.initial_pose,
-            disturbance: Disturbance {
-                translation: Vec2::zeros(),
-                rotation: 0.0,
-                scale: 0.0,
-                probes: Vec::new(),
-            },
-            fingers_start: self.fingers_start.clone(),
-            fingers_final: self.finger_centres(),
-            shifted_fingers: self.shifted.clone(),
-            in_contact,
-            margin: self.margin,
-            sim_time: time,
-            steps,
-        }
+        self.finish(params, &still, escaped_at, rotation, frames, steps, rec)
     }
 
     /// Steps 3–5: hold with probes, contract with probes, judge.
@@ -483,16 +449,35 @@ impl World {
                 rest = 0.0;
             }
         }
-        let time = steps as f64 * dt;
+        self.finish(params, d, escaped_at, rotation, frames, steps, rec)
+    }
+
+    /// Step 5, shared by the replay and the scripted push: the last frame, the outcome
+    /// (escaped at `escaped_at`; else immobilised when at rest with every finger touching; else
+    /// stalled) and the result.
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &self,
+        params: &ReplayParams,
+        d: &Disturbance,
+        escaped_at: Option<f64>,
+        rotation: f64,
+        mut frames: Vec<ReplayFrame>,
+        steps: usize,
+        rec: &mut dyn Recorder,
+    ) -> ReplayResult {
+        let time = steps as f64 * params.dt;
         if frames.last().is_none_or(|f| f.time != time) {
-            keep(self.frame(time), &mut frames, rec);
+            let f = self.frame(time);
+            rec.replay_frame(&f);
+            frames.push(f);
         }
         let (centre, angle) = self.object_pose();
         let displacement = (centre - self.initial_pose.0).norm();
         let in_contact: Vec<bool> = self
             .fingers
             .iter()
-            .map(|f| self.gap(f.centre()) <= tol)
+            .map(|f| self.gap(f.centre()) <= params.contact_tolerance)
             .collect();
         let b = &self.pw.bodies[self.object];
         let at_rest =
