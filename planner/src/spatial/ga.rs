@@ -283,6 +283,30 @@ mod tests {
         SpatialProblem::new(a, 0.0, pivots)
     }
 
+    /// Scores are computed on several threads and memoised in order: one, two or three
+    /// threads give the same generations, bit for bit (local search and all).
+    #[test]
+    fn the_thread_count_does_not_change_the_run() {
+        let p = problem();
+        let params = SpatialGaParams::default();
+        let run = |threads: usize| {
+            let mut r = SpatialGaRun::new(&p, 6, Phase::MaxMargin, &params, Rng::new(4), None)
+                .with_threads(threads);
+            (0..12)
+                .map(|_| {
+                    let g = r.step();
+                    (
+                        g.best_margin.to_bits(),
+                        format!("{:?}", r.snapshot().population),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        let one = run(1);
+        assert_eq!(one, run(2));
+        assert_eq!(one, run(3));
+    }
+
     #[test]
     fn steppable_and_reported() {
         let p = problem();

@@ -25,7 +25,13 @@ pub struct SpatialGaRun<'p> {
     since_improvement: usize,
     /// Generation counter offset over all phases (the recordings' `generation` timeline).
     pub index_offset: usize,
+    /// Threads that score new genomes (scores are pure functions of the set, memoised in
+    /// order, so the run does not depend on it).
+    threads: usize,
 }
+
+/// Fewest new genomes worth starting threads for.
+const PARALLEL_MIN: usize = 4;
 
 const WORST: Score = Score {
     tier: 0,
@@ -60,6 +66,7 @@ impl<'p> SpatialGaRun<'p> {
             found_at: 0,
             since_improvement: 0,
             index_offset: 0,
+            threads: crate::replay::default_threads(),
         };
         run.population = match initial {
             Some(p) if !p.is_empty() => p,
@@ -67,6 +74,35 @@ impl<'p> SpatialGaRun<'p> {
         };
         run.evaluate();
         run
+    }
+
+    /// The run with `threads` scoring threads (at least 1); the same results for any count.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = threads.max(1);
+        self
+    }
+
+    /// Scores every set of `sets` not memoised yet, on the run's threads, and memoises them in
+    /// the order given.
+    fn score_all(&mut self, sets: &[Vec<usize>]) {
+        let mut todo: Vec<&Vec<usize>> = sets
+            .iter()
+            .filter(|g| !self.memo.contains_key(*g))
+            .collect();
+        todo.sort_unstable();
+        todo.dedup();
+        let problem = self.problem;
+        let threads = if todo.len() >= PARALLEL_MIN {
+            self.threads
+        } else {
+            1
+        };
+        let fresh = crate::replay::parallel_map(todo.len(), threads, |k| {
+            problem.score(todo[k], f64::NEG_INFINITY)
+        });
+        for (g, s) in todo.into_iter().zip(fresh) {
+            self.memo.insert(g.clone(), s);
+        }
     }
 
     fn score(&mut self, g: &[usize]) -> Score {
@@ -133,6 +169,7 @@ impl<'p> SpatialGaRun<'p> {
 
     fn evaluate(&mut self) {
         let pop = std::mem::take(&mut self.population);
+        self.score_all(&pop);
         self.scores = pop.iter().map(|g| self.score(g)).collect();
         self.population = pop;
         let mut improved = false;
@@ -213,14 +250,20 @@ impl<'p> SpatialGaRun<'p> {
         for _ in 0..self.params.local_search {
             let mut improved = false;
             for k in 0..self.n {
-                let near = self.near[g[k]].clone();
-                for q in near {
-                    if g.contains(&q) {
-                        continue;
-                    }
-                    let mut c = g.clone();
-                    c[k] = q;
-                    c.sort_unstable();
+                // The moves of finger `k`, scored together (in parallel) and then tried in
+                // order: the first improvement wins, as if scored one by one.
+                let moves: Vec<Vec<usize>> = self.near[g[k]]
+                    .iter()
+                    .filter(|q| !g.contains(q))
+                    .map(|&q| {
+                        let mut c = g.clone();
+                        c[k] = q;
+                        c.sort_unstable();
+                        c
+                    })
+                    .collect();
+                self.score_all(&moves);
+                for c in moves {
                     let sc = self.score(&c);
                     if self.above(&sc, &s) {
                         (g, s) = (c, sc);

@@ -27,9 +27,9 @@ use super::pivots::Pivot3;
 use super::polytope::Polytope;
 use super::Vec3;
 use crate::kernel::{ANGLE_TOL, SCATTER_REL_TOL, SPATIAL_PLANE_REL_TOL};
-use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::{Mutex, MutexGuard, OnceLock};
 
 /// A multiplicative hasher for the integer cache keys (FxHash's constant).
 #[derive(Default)]
@@ -70,14 +70,20 @@ pub struct SpatialProblem {
     polytope: Polytope,
     radius: f64,
     pivots: Vec<Pivot3>,
-    difference: std::cell::OnceCell<DifferenceBody>,
+    difference: OnceLock<DifferenceBody>,
     /// Per pivot, the facet heights `n_f · p` of its centre (filled on first use; empty when
     /// `pivots × facets` exceeds [`HEIGHT_TABLE_ENTRIES`]).
-    heights: Vec<std::cell::OnceCell<Box<[f64]>>>,
+    heights: Vec<OnceLock<Box<[f64]>>>,
     /// The facet offsets `h_f`, contiguous.
     offsets: Vec<f64>,
-    pairs: RefCell<Cache<Deepest>>,
-    triples: RefCell<Cache<Triple>>,
+    pairs: Mutex<Cache<Deepest>>,
+    triples: Mutex<Cache<Triple>>,
+}
+
+/// The cache behind `m` (a poisoned lock still holds valid entries: each is a finished
+/// computation inserted whole).
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 impl SpatialProblem {
@@ -85,9 +91,7 @@ impl SpatialProblem {
     pub fn new(polytope: Polytope, radius: f64, pivots: Vec<Pivot3>) -> Self {
         let table = pivots.len() * polytope.facets().len() <= HEIGHT_TABLE_ENTRIES;
         let heights = if table {
-            (0..pivots.len())
-                .map(|_| std::cell::OnceCell::new())
-                .collect()
+            (0..pivots.len()).map(|_| OnceLock::new()).collect()
         } else {
             Vec::new()
         };
@@ -96,18 +100,18 @@ impl SpatialProblem {
             polytope,
             radius,
             pivots,
-            difference: std::cell::OnceCell::new(),
+            difference: OnceLock::new(),
             heights,
             offsets,
-            pairs: RefCell::default(),
-            triples: RefCell::default(),
+            pairs: Mutex::default(),
+            triples: Mutex::default(),
         }
     }
 
     /// Forgets every cached depth (benchmarks measure cold evaluations with it).
     pub fn clear_cache(&self) {
-        self.pairs.borrow_mut().clear();
-        self.triples.borrow_mut().clear();
+        lock(&self.pairs).clear();
+        lock(&self.triples).clear();
     }
 
     /// The object's hull.
@@ -167,12 +171,12 @@ impl SpatialProblem {
     pub fn pair(&self, i: usize, j: usize) -> Deepest {
         let (a, b) = (i.min(j), i.max(j));
         let key = a as u64 * self.n() + b as u64;
-        if let Some(d) = self.pairs.borrow().get(&key) {
-            return *d;
+        if let Some(d) = lock(&self.pairs).get(&key).copied() {
+            return d;
         }
         let c = [self.pivots[a].position, self.pivots[b].position];
         let d = deepest(&self.polytope, self.radius, &c);
-        self.pairs.borrow_mut().insert(key, d);
+        lock(&self.pairs).insert(key, d);
         d
     }
 
@@ -180,7 +184,7 @@ impl SpatialProblem {
         let mut s = t;
         s.sort_unstable();
         let key = (s[0] as u64 * self.n() + s[1] as u64) * self.n() + s[2] as u64;
-        let cached = self.triples.borrow().get(&key).copied();
+        let cached = lock(&self.triples).get(&key).copied();
         if let Some(e) = cached.filter(|e| e.exact.is_some() || !exact) {
             return e;
         }
@@ -199,7 +203,7 @@ impl SpatialProblem {
         if exact && entry.exact.is_none() {
             entry.exact = Some(deepest(&self.polytope, self.radius, &c));
         }
-        self.triples.borrow_mut().insert(key, entry);
+        lock(&self.triples).insert(key, entry);
         entry
     }
 
