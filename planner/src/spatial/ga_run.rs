@@ -33,6 +33,11 @@ pub struct SpatialGaRun<'p> {
 /// Fewest new genomes worth starting threads for.
 const PARALLEL_MIN: usize = 4;
 
+/// Fewest hull facets for which scoring runs on several threads: a score costs a few depth
+/// LPs over every facet, and below this (the box's 6, the cylinder's 98 facets) waking threads
+/// costs more than it saves (measured with `--bench spatial`).
+const PARALLEL_FACETS: usize = 256;
+
 const WORST: Score = Score {
     tier: 0,
     value: f64::NEG_INFINITY,
@@ -66,7 +71,11 @@ impl<'p> SpatialGaRun<'p> {
             found_at: 0,
             since_improvement: 0,
             index_offset: 0,
-            threads: crate::replay::default_threads(),
+            threads: if problem.polytope().facets().len() >= PARALLEL_FACETS {
+                crate::replay::default_threads()
+            } else {
+                1
+            },
         };
         run.population = match initial {
             Some(p) if !p.is_empty() => p,
