@@ -4,6 +4,10 @@
 //! true object, `b_hull`, `d_t`, `d*` and the time.
 //!
 //! `cargo run --release -p caging-planner --example concave_table [PATH …]`
+//!
+//! Environment: `VERBOSE=1` prints one line per shape and its re-searches (combinations, sets in
+//! equilibrium, verifier calls, SE(2) and refined ones, slices built); `NO_MARGINS=1` skips the
+//! offset margins (the 100 ms budget); `MIN_SOLIDITY=x`; `TABLE2=trials`.
 
 use caging_planner::input::load_shape;
 use caging_planner::plan::{plan, PlanParams};
@@ -133,6 +137,23 @@ fn main() {
             }
         }
         if verbose {
+            let searches: Vec<String> = c
+                .researches
+                .iter()
+                .map(|(n, r)| {
+                    format!(
+                        "{n}f: {} comb, {} eq, {} calls ({} SE(2), {} refined), {} slices{}{}",
+                        r.combinations,
+                        r.in_equilibrium,
+                        r.verifications,
+                        r.se2_verifications,
+                        r.trials.iter().filter(|t| t.refined).count(),
+                        r.slices_built,
+                        if r.certified { ", certified" } else { "" },
+                        if r.capped { ", capped" } else { "" }
+                    )
+                })
+                .collect();
             println!(
                 "{:<28} sol {:.3} pockets {:>2} fingers {} researched {} on {} cert {} b_hull {:.4} d_t {} d* {} {:.1} ms (re-search {:.1}, margins {:.1}) | {}",
                 f.file_name().unwrap().to_string_lossy(),
@@ -150,6 +171,7 @@ fn main() {
                 c.margins_millis,
                 c.note
             );
+            println!("    [{}]", searches.join("; "));
         }
     }
     let pct = |k: usize| 100.0 * k as f64 / total.max(1) as f64;

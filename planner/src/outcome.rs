@@ -26,8 +26,14 @@ pub struct PlannedFinger {
     pub contact: Vec2,
     /// Outward normal at the contact.
     pub normal: Vec2,
-    /// Finger margin `a_k` (of the hull plan, for a concave target).
+    /// Finger margin `a_k` of the finger as placed (DESIGN §2, measured in the hull's
+    /// difference body): the length of its breaking segment. For a re-searched concave plan it
+    /// is evaluated at the moved fingers (the hull model's number there, not a certified
+    /// tolerance: that is the true object's `d_t` / `d*`).
     pub margin: f64,
+    /// The hull plan's `a_k` at the pivot the finger started from (equal to `margin` unless a
+    /// concave re-search moved a finger of the set).
+    pub hull_margin: f64,
     /// Whether the concave re-search moved it into a pocket (DESIGN §4).
     pub researched: bool,
     /// Whether its contact lies on the true object (always for convex targets; for concave

@@ -245,9 +245,11 @@ impl PlanParams {
                 c.on_object_rel
             )));
         }
-        if c.max_combinations == 0 || c.max_verifications == 0 {
+        if c.max_combinations == 0 || c.max_verifications == 0 || c.max_plan_verifications == 0 {
             p.push(ParamProblem::Concave(
-                "max combinations and max verifications must be at least 1".into(),
+                "max combinations, max verifications and max plan verifications must be at \
+                 least 1"
+                    .into(),
             ));
         }
         if let Err(e) = c.verify.validate() {

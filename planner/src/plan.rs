@@ -16,7 +16,7 @@ use crate::etplanning::{et_planning, et_planning_gated, EtError, EtParams, Selec
 use crate::hull::RoundedConvex;
 use crate::input::{Outline, Shape};
 use crate::kernel::{bbox_diagonal, Vec2};
-use crate::margin::evaluate_pivot_set;
+use crate::margin::{evaluate_pivot_set, evaluate_positions};
 use crate::pivots::{resample_pivots, Pivots};
 use crate::recorder::Recorder;
 use crate::search::exact::Exact;
@@ -211,6 +211,7 @@ pub fn plan_with_recorder(
         Verifier::new(&setup.object, params.finger_radius, &c.verify).map_err(bad)?;
     let mut researches: Vec<(usize, Research)> = Vec::new();
     let mut research_ms = 0.0;
+    let mut plan_verifications = 0usize;
     let (mut attempts, selection) = {
         let mut gate = |c: &MinScatter| -> Result<(), String> {
             let t = Instant::now();
@@ -235,8 +236,13 @@ pub fn plan_with_recorder(
                 refining: &mut refining,
                 tolerance: setup.tolerance,
                 scatter: params.scatter,
+                budget: params
+                    .concave
+                    .max_plan_verifications
+                    .saturating_sub(plan_verifications),
             };
             let r = research(&mut rctx, &hull, &params.concave);
+            plan_verifications += r.verifications;
             let verdict = if r.certified {
                 Ok(())
             } else {
@@ -299,6 +305,16 @@ pub fn plan_with_recorder(
                 f.on_object = r.on_object;
             }
             plan.scatter = research.scatter;
+            if research.fingers.iter().any(|f| f.researched) {
+                // `a_k` of the fingers as placed, as `PlanReport::geometry` draws their breaking
+                // segments (the hull plan's stay in `hull_margin`, `plan.margin` is `b_hull`).
+                let pos: Vec<Vec2> = plan.fingers.iter().map(|f| f.position).collect();
+                let nor: Vec<Vec2> = plan.fingers.iter().map(|f| f.normal).collect();
+                let placed = evaluate_positions(&difference_body, &pos, &nor, params.scatter);
+                for (f, a) in plan.fingers.iter_mut().zip(placed.finger_margins) {
+                    f.margin = a;
+                }
+            }
             if certified && params.concave.margins {
                 let t = Instant::now();
                 let pos: Vec<Vec2> = plan.fingers.iter().map(|f| f.position).collect();
@@ -388,6 +404,7 @@ fn hull_plan(
                 contact: p.contact,
                 normal: p.normal,
                 margin,
+                hull_margin: margin,
                 researched: false,
                 on_object: true,
             }

@@ -5,11 +5,13 @@
 //! [`Tunable`] and never types a default or a limit again, so a new parameter appears in the panel
 //! by adding one line here, and the panel's ranges are the validation limits of [`crate::params`].
 
+use crate::concave::ConcaveParams;
 use crate::margin::ScatterKind;
 use crate::params::{PlanParams, MAX_FINGERS, MIN_FINGERS, MIN_PIVOTS};
 use crate::search::ga::params::MIN_POPULATION;
 use crate::search::SolverKind;
 use crate::tau::TauRule;
+use crate::verify::MIN_SLICES;
 
 /// A value to edit, borrowed mutably, with the range validation accepts.
 pub enum TunableValue<'a> {
@@ -33,6 +35,8 @@ pub enum TunableValue<'a> {
     },
     /// A seed (any `u64`).
     Seed(&'a mut u64),
+    /// A switch.
+    Flag(&'a mut bool),
     /// One of named options.
     Choice(&'a mut dyn Choice),
 }
@@ -49,7 +53,7 @@ pub trait Choice {
 
 /// One tunable parameter.
 pub struct Tunable<'a> {
-    /// Group it belongs to (`plan`, `τ`, `GA`, `boundary`, `convexify`).
+    /// Group it belongs to (`plan`, `τ`, `GA`, `boundary`, `convexify`, `concave`, `verifier`).
     pub group: &'static str,
     /// Short name (the field's name).
     pub name: &'static str,
@@ -347,8 +351,145 @@ impl PlanParams {
                 unit,
             ),
         ]);
+        concave_tunables(&mut self.concave, &mut t);
         t
     }
+}
+
+fn flag<'a>(
+    group: &'static str,
+    name: &'static str,
+    doc: &'static str,
+    value: &'a mut bool,
+) -> Tunable<'a> {
+    Tunable {
+        group,
+        name,
+        doc,
+        value: TunableValue::Flag(value),
+    }
+}
+
+/// The concave re-search (`concave`) and its verifier (`verifier`), with the limits of
+/// `PlanParams::problems` and `VerifyParams::validate`.
+fn concave_tunables<'a>(c: &'a mut ConcaveParams, t: &mut Vec<Tunable<'a>>) {
+    let strictly_positive = (f64::MIN_POSITIVE, f64::INFINITY);
+    t.extend([
+        flag(
+            "concave",
+            "research",
+            "re-search fingers that touch air in the pockets and certify on the true object",
+            &mut c.research,
+        ),
+        real(
+            "concave",
+            "candidate_step_rel",
+            "spacing of pocket candidates, × pivot step",
+            &mut c.candidate_step_rel,
+            strictly_positive,
+        ),
+        count(
+            "concave",
+            "max_combinations",
+            "most candidate combinations per hull plan (thinned evenly beyond)",
+            &mut c.max_combinations,
+            (1, usize::MAX),
+        ),
+        count(
+            "concave",
+            "max_verifications",
+            "most verifier calls per hull plan",
+            &mut c.max_verifications,
+            (1, usize::MAX),
+        ),
+        count(
+            "concave",
+            "max_plan_verifications",
+            "most verifier calls per plan (all hull plans and refinements)",
+            &mut c.max_plan_verifications,
+            (1, usize::MAX),
+        ),
+        real(
+            "concave",
+            "on_object_rel",
+            "a contact is on the object within this, × bounding-box diagonal",
+            &mut c.on_object_rel,
+            (0.0, f64::INFINITY),
+        ),
+        count(
+            "concave",
+            "refine_undecided",
+            "undecided sets verified again with refinement when none is certified",
+            &mut c.refine_undecided,
+            (0, usize::MAX),
+        ),
+        flag(
+            "concave",
+            "margins",
+            "compute the certified plan's offset margins d_t and d*",
+            &mut c.margins,
+        ),
+    ]);
+    let v = &mut c.verify;
+    let slices = v.slices;
+    t.extend([
+        count(
+            "verifier",
+            "slices",
+            "orientation slices M of the first attempt",
+            &mut v.slices,
+            (MIN_SLICES, usize::MAX),
+        ),
+        count(
+            "verifier",
+            "max_slices",
+            "refinement limit of M (≥ slices)",
+            &mut v.max_slices,
+            (slices, usize::MAX),
+        ),
+        real(
+            "verifier",
+            "box_margin",
+            "room beyond the obstacles of the escape box, × ρ",
+            &mut v.box_margin,
+            strictly_positive,
+        ),
+        real(
+            "verifier",
+            "arc_tolerance",
+            "largest sagitta of a polygonised arc, × ρ",
+            &mut v.arc_tolerance,
+            strictly_positive,
+        ),
+        real(
+            "verifier",
+            "simplify_tolerance",
+            "Douglas–Peucker tolerance of the obstacles, × ρ (0: keep every vertex)",
+            &mut v.simplify_tolerance,
+            (0.0, f64::INFINITY),
+        ),
+        real(
+            "verifier",
+            "bisection_tolerance",
+            "margin bisection stops within this, × ρ",
+            &mut v.bisection_tolerance,
+            strictly_positive,
+        ),
+        count(
+            "verifier",
+            "bisection_max_steps",
+            "most verdicts per margin bisection",
+            &mut v.bisection_max_steps,
+            (1, usize::MAX),
+        ),
+        real(
+            "verifier",
+            "path_check_step",
+            "escape paths checked at this fraction of δ",
+            &mut v.path_check_step,
+            strictly_positive,
+        ),
+    ]);
 }
 
 fn tau_tunables<'a>(tau: &'a mut TauRule, t: &mut Vec<Tunable<'a>>) {
@@ -416,6 +557,29 @@ mod tests {
         let mut under = PlanParams::default();
         under.ga.population = MIN_POPULATION - 1;
         assert!(!under.problems().is_empty());
+        // The concave re-search and its verifier are listed, at their validation limits.
+        assert!(names.contains(&"max_plan_verifications") && names.contains(&"max_slices"));
+        let mut p = PlanParams::default();
+        for t in p.tunables() {
+            match (t.name, t.value) {
+                ("slices", TunableValue::Count { value, min, .. }) => *value = min - 1,
+                ("max_plan_verifications", TunableValue::Count { value, min, .. }) => {
+                    *value = min - 1
+                }
+                ("candidate_step_rel", TunableValue::Real { value, .. }) => *value = 0.0,
+                _ => {}
+            }
+        }
+        assert_eq!(p.problems().len(), 3, "{:?}", p.problems());
+        let mut q = PlanParams::default();
+        let min_max_slices = q
+            .tunables()
+            .into_iter()
+            .find_map(|t| match (t.name, t.value) {
+                ("max_slices", TunableValue::Count { min, .. }) => Some(min),
+                _ => None,
+            });
+        assert_eq!(min_max_slices, Some(q.concave.verify.slices));
     }
 
     #[test]

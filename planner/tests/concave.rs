@@ -333,3 +333,148 @@ fn pockets_of_the_u_hold_its_notch() {
         }
     }
 }
+
+/// The re-search's trace (the viewer's research stage reads it): one trial per combination
+/// enumerated; the sets in equilibrium first, by increasing scatter; the verifier calls
+/// counted by fate; exactly one chosen set, the plan's fingers; and every "not in
+/// equilibrium" set fails closure, checked from its normals here.
+#[test]
+fn the_research_trace_accounts_for_every_combination_and_call() {
+    use caging_planner::concave::Fate;
+    for name in ["shapes/dejavu_C", "concave/dejavu_U", "concave/key-3"] {
+        let shape = load_shape(&root().join(format!("assets/{name}.json"))).unwrap();
+        let r = plan(&shape, &PlanParams::default()).unwrap();
+        let c = r.concave.as_ref().unwrap();
+        assert!(c.certified, "{name}: {}", c.note);
+        for (n, res) in &c.researches {
+            assert_eq!(res.trials.len(), res.combinations, "{name} {n}");
+            let eq = res
+                .trials
+                .iter()
+                .take_while(|t| t.fate != Fate::NotInEquilibrium)
+                .count();
+            assert_eq!(eq, res.in_equilibrium, "{name} {n}: equilibrium sets first");
+            assert!(
+                res.trials[..eq]
+                    .windows(2)
+                    .all(|w| w[0].scatter <= w[1].scatter),
+                "{name} {n}: least scatter first"
+            );
+            let mut calls = 0;
+            for t in &res.trials {
+                let mut normals: Vec<Vec2> = res.fingers.iter().map(|f| f.normal).collect();
+                for (j, &k) in res.movable.iter().enumerate() {
+                    let p = res.fingers[k].pocket.unwrap();
+                    normals[k] = c.candidates[p][t.choice[j]].normal;
+                }
+                assert_eq!(
+                    t.fate == Fate::NotInEquilibrium,
+                    !positively_span(&normals),
+                    "{name} {n}: equilibrium of {:?}",
+                    t.choice
+                );
+                calls += match t.fate {
+                    Fate::NotInEquilibrium | Fate::NotTried => 0,
+                    Fate::Translates { .. } => 1,
+                    // A collision is found by the translational call (at contact it is).
+                    Fate::Collides => 1,
+                    Fate::Escapes { .. } | Fate::Undecided { .. } | Fate::Chosen { .. } => 2,
+                } + usize::from(t.refined);
+            }
+            assert_eq!(calls, res.verifications, "{name} {n}: verifier calls");
+            let chosen: Vec<_> = res
+                .trials
+                .iter()
+                .filter(|t| matches!(t.fate, Fate::Chosen { .. }))
+                .collect();
+            assert_eq!(chosen.len(), usize::from(res.certified), "{name} {n}");
+            if let Some(t) = chosen.first() {
+                for (j, &k) in res.movable.iter().enumerate() {
+                    let p = res.fingers[k].pocket.unwrap();
+                    assert_eq!(
+                        res.fingers[k].position,
+                        c.candidates[p][t.choice[j]].position
+                    );
+                }
+                assert_eq!(t.scatter, res.scatter);
+            }
+        }
+    }
+}
+
+/// The verifier cap per plan binds honestly: with room for one call, the re-search stops after
+/// one candidate, says so, and nothing is certified that the verifier did not certify.
+#[test]
+fn the_plan_verifier_cap_is_reported_when_it_binds() {
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let mut params = PlanParams::default();
+    params.concave.max_plan_verifications = 1;
+    let r = plan(&shape, &params).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    let total: usize = c.researches.iter().map(|(_, r)| r.verifications).sum();
+    assert!(total <= 1, "{total} calls");
+    assert!(
+        !c.certified,
+        "one translational call certifies nothing in SE(2)"
+    );
+    assert!(c.researches.iter().any(|(_, r)| r.capped));
+    assert!(
+        r.attempts
+            .iter()
+            .filter_map(|a| a.note.as_deref())
+            .any(|n| n.contains("verifier cap reached after")),
+        "{:?}",
+        r.attempts.iter().map(|a| &a.note).collect::<Vec<_>>()
+    );
+    // Validation refuses a zero cap.
+    params.concave.max_plan_verifications = 0;
+    assert!(plan(&shape, &params).is_err());
+}
+
+/// The path-free verdict the re-search uses decides the cage side exactly as the full verifier
+/// does (same upper graph), and its escapes are the verifier's escapes.
+#[test]
+fn decide_agrees_with_the_full_verifier() {
+    use caging_planner::verify::{Decision, Verifier};
+    let shape = load_shape(&root().join("assets/concave/dejavu_U.json")).unwrap();
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    let object = TrueObject::new(&shape);
+    let vp = VerifyParams {
+        max_slices: 360,
+        ..VerifyParams::default()
+    };
+    let mut v = Verifier::new(&object, 0.0, &vp).unwrap();
+    let mut checked = 0;
+    for (_, res) in &c.researches {
+        for t in res.trials.iter().take(6) {
+            let mut pos: Vec<Vec2> = res.fingers.iter().map(|f| f.started_at).collect();
+            for (j, &k) in res.movable.iter().enumerate() {
+                let p = res.fingers[k].pocket.unwrap();
+                pos[k] = c.candidates[p][t.choice[j]].position;
+            }
+            for translational in [true, false] {
+                let d = v.decide(&pos, Pose::default(), translational).unwrap();
+                let full = if translational {
+                    v.translational(&pos, Pose::default(), None).unwrap()
+                } else {
+                    v.verify(&pos, Pose::default(), None).unwrap()
+                };
+                let expected = match full.verdict {
+                    verify::Verdict::Caged => Decision::Caged,
+                    verify::Verdict::Escapes { .. } => Decision::Escapes,
+                    verify::Verdict::Undecided { .. } => Decision::Undecided,
+                    verify::Verdict::Collides { .. } => Decision::Collides,
+                };
+                assert_eq!(
+                    d.decision, expected,
+                    "{:?} translational {translational}",
+                    t.choice
+                );
+                assert_eq!(d.slices, full.slices);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 12, "{checked}");
+}

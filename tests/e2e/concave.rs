@@ -34,4 +34,23 @@ fn a_concave_recording_holds_its_pockets_and_researched_fingers() {
         .collect();
     assert!(!expected.is_empty());
     assert_eq!(researched, expected);
+    // `concave/candidates`: every candidate of the re-searched fingers' pockets, the chosen
+    // ones (the re-searched fingers) among them in the re-searched colour.
+    let chosen = c.chosen().expect("a re-search");
+    let count: usize = chosen
+        .movable
+        .iter()
+        .map(|&k| c.candidates[chosen.fingers[k].pocket.unwrap()].len())
+        .sum();
+    let row = r.only("concave/candidates");
+    let candidates = row.positions();
+    assert_eq!(candidates.len(), count);
+    let colors = row.colors("Points2D:colors");
+    for p in &expected {
+        let i = candidates
+            .iter()
+            .position(|q| q == p)
+            .expect("a re-searched finger is one of the candidates");
+        assert_eq!(colors[i], [255, 0, 200, 255], "the chosen candidate's colour");
+    }
 }

@@ -117,13 +117,17 @@ pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radi
     for (k, (strip, f)) in strips.iter().zip(fingers).enumerate() {
         assert_eq!(strip.len(), 2, "{shape}: segment {k} has two ends");
         let margin = f["margin"].as_f64().unwrap();
-        // A re-searched concave plan keeps the hull plan's margins a_k (DESIGN §4: its
-        // tolerance is the certified d_t / d*), while its segments are drawn at the moved
-        // fingers: lengths and a_k agree only when no finger moved.
-        if !any_researched {
+        // `fingers[].margin` is a_k of the finger as placed, also for a re-searched concave
+        // plan (its segments are drawn at the moved fingers; the hull plan's a_k is
+        // `hull_margin`, the certified tolerance `concave.d_t` / `concave.d_star`).
+        assert!(
+            (dist(strip[0], strip[1]) - margin).abs() <= 1e-5 * s,
+            "{shape}: segment {k} length vs a_k {margin}"
+        );
+        if any_researched {
             assert!(
-                (dist(strip[0], strip[1]) - margin).abs() <= 1e-5 * s,
-                "{shape}: segment {k} length vs a_k {margin}"
+                f["hull_margin"].as_f64().is_some(),
+                "{shape}: a concave finger {k} names its hull plan's a_k"
             );
         }
         assert!(
@@ -244,7 +248,14 @@ fn plan_recordings_follow_the_layout_and_match_the_json() {
         );
         if !json["concave"].is_null() {
             // A concave target also records its pockets and the re-searched fingers.
-            expected.extend(["concave/pockets", "concave/researched"].map(String::from));
+            expected.extend(
+                [
+                    "concave/pockets",
+                    "concave/researched",
+                    "concave/candidates",
+                ]
+                .map(String::from),
+            );
         }
         let found: BTreeSet<String> = rec.entities().into_iter().map(String::from).collect();
         assert_eq!(found, expected, "{shape}: entities of an exact-solver plan");

@@ -405,6 +405,10 @@ impl ViewerApp {
                 }
             }
             Command::SetGeneration(g) => self.session.generation = g,
+            Command::SetTrial { research, trial } => {
+                self.session.research = research;
+                self.session.trial = trial;
+            }
             Command::TogglePlay => self.toggle_play(),
             Command::RunReplay => self.run_replay(ctx),
             Command::RunVerify => self.run_verify(ctx),

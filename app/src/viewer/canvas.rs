@@ -250,7 +250,7 @@ pub fn paint(
                 palette::DIFFERENCE_BODY,
             );
         }
-        if on(layers.cc, ViewStage::Cspace) && stage < ViewStage::Plan {
+        if on(layers.cc, ViewStage::Cspace) && stage < ViewStage::Research {
             if let Some(p) = a.report.pivots.list.get(session.selected_pivot) {
                 painter.add(closed(
                     t,
@@ -308,7 +308,7 @@ pub fn paint(
         for (i, p) in r.pivots.list.iter().enumerate() {
             let s = t.to_screen(p.position);
             let selected = i == session.selected_pivot
-                && stage < ViewStage::Plan
+                && stage < ViewStage::Research
                 && stage >= ViewStage::Cspace;
             painter.circle_filled(
                 s,
@@ -345,6 +345,9 @@ pub fn paint(
         .filter(|_| on(layers.hull, ViewStage::Hull))
     {
         super::concave::paint_pockets(painter, t, c);
+    }
+    if stage == ViewStage::Research {
+        super::concave::paint_trial(painter, t, r, session.research, session.trial);
     }
     if stage == ViewStage::Verify {
         paint_verify(painter, t, session);

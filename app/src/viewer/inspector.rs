@@ -111,6 +111,9 @@ pub fn inspector(
             generations(ui, session, playing, commands);
             candidate_table(ui, session, sort, commands);
         }
+        ViewStage::Research => {
+            super::concave::research_panel(ui, session, commands);
+        }
         ViewStage::Plan => {
             plan_summary(ui, session);
             ui.separator();

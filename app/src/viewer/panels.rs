@@ -43,6 +43,13 @@ pub enum Command {
     ResetFingers,
     /// Select a GA generation.
     SetGeneration(usize),
+    /// Show combination `trial` of re-search `research` (the research stage).
+    SetTrial {
+        /// Index into the concave report's re-searches.
+        research: usize,
+        /// Index into its trials.
+        trial: usize,
+    },
     /// Play / pause the generation playback.
     TogglePlay,
     /// Run the physics replay of the plan.
@@ -191,6 +198,7 @@ fn tunable_row(ui: &mut Ui, t: Tunable<'_>) {
             )
         }
         TunableValue::Seed(value) => ui.add(DragValue::new(value)),
+        TunableValue::Flag(value) => ui.checkbox(value, ""),
         TunableValue::Choice(c) => choice(ui, t.name, c),
     };
     r.on_hover_text(t.doc).labelled_by(l.id);

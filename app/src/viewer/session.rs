@@ -103,6 +103,10 @@ pub struct Session {
     pub generation: usize,
     /// Selected candidate row, when its set is shown.
     pub candidate: Option<usize>,
+    /// The re-search shown by the research stage (index into the concave report's).
+    pub research: usize,
+    /// The combination of candidates shown by the research stage.
+    pub trial: usize,
     /// The last replay of the plan (or why it failed).
     pub replay: Option<Result<super::replay::ReplayRun, String>>,
     /// Replay playback time, simulated seconds.
@@ -130,6 +134,8 @@ impl Session {
             selected_pivot: 0,
             generation: 0,
             candidate: None,
+            research: 0,
+            trial: 0,
             replay: None,
             replay_time: 0.0,
             verify: None,
@@ -154,6 +160,21 @@ impl Session {
                     .selected_pivot
                     .min(a.report.pivots.len().saturating_sub(1));
                 self.candidate = None;
+                // The research stage opens on the plan's re-search, at its chosen set.
+                let (research, trial) = a
+                    .report
+                    .concave
+                    .as_ref()
+                    .and_then(|c| {
+                        let i = c.researches.iter().position(|(_, r)| r.certified)?;
+                        let t = c.researches[i].1.trials.iter().position(|t| {
+                            matches!(t.fate, caging_planner::concave::Fate::Chosen { .. })
+                        })?;
+                        Some((i, t))
+                    })
+                    .unwrap_or((0, 0));
+                self.research = research;
+                self.trial = trial;
                 self.plan_error = None;
                 self.replay = None;
                 self.replay_time = 0.0;

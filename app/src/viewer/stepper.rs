@@ -1,6 +1,6 @@
 //! The pipeline stepper: the stages the viewer walks through, each drawing what it added.
 //!
-//! boundary → pivots → hull → C/CC space → search → plan → verify → replay.
+//! boundary → pivots → hull → C/CC space → search → research → plan → verify → replay.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +17,8 @@ pub enum ViewStage {
     Cspace,
     /// Algorithm 1's attempts, the GA's generations, the candidate set.
     Search,
+    /// Concave targets: the search over pocket candidates after each hull plan (DESIGN §4, 4).
+    Research,
     /// The chosen fingers, their CC regions, breaking segments and margins.
     Plan,
     /// The certified SE(2) verdict of the shown fingers around the true object.
@@ -27,12 +29,13 @@ pub enum ViewStage {
 
 impl ViewStage {
     /// Every stage in order.
-    pub const ALL: [ViewStage; 8] = [
+    pub const ALL: [ViewStage; 9] = [
         ViewStage::Boundary,
         ViewStage::Pivots,
         ViewStage::Hull,
         ViewStage::Cspace,
         ViewStage::Search,
+        ViewStage::Research,
         ViewStage::Plan,
         ViewStage::Verify,
         ViewStage::Replay,
@@ -46,6 +49,7 @@ impl ViewStage {
             ViewStage::Hull => "hull",
             ViewStage::Cspace => "cspace",
             ViewStage::Search => "search",
+            ViewStage::Research => "research",
             ViewStage::Plan => "plan",
             ViewStage::Verify => "verify",
             ViewStage::Replay => "replay",
@@ -60,6 +64,7 @@ impl ViewStage {
             "hull" | "convexify" => Some(Self::Hull),
             "cspace" | "c-space" | "cc" => Some(Self::Cspace),
             "search" => Some(Self::Search),
+            "research" | "re-search" | "pockets" => Some(Self::Research),
             "plan" => Some(Self::Plan),
             "verify" => Some(Self::Verify),
             "replay" => Some(Self::Replay),
@@ -86,6 +91,7 @@ impl ViewStage {
             ViewStage::Hull => "The boundary simplified (Douglas–Peucker) and its convex hull: the body the fingers are planned on.",
             ViewStage::Cspace => "The difference body D = conv(A) + (-conv(A)); CC(p) = p + D is the region where another finger's C-obstacle meets the one of the finger at p. Click a pivot to move its CC region.",
             ViewStage::Search => "Algorithm 1: gmax and τ per finger count; the GA's population per generation; the candidate set D (margin > τ) by scatter.",
+            ViewStage::Research => "Concave targets: each hull plan's fingers that touch air are re-searched on their pocket's boundary; every combination of candidates, least scatter first, with its fate (not in equilibrium, escapes, undecided, certified caged and chosen). Step through them; the canvas draws the current one.",
             ViewStage::Plan => "The chosen cage: fingers, the CC regions of the selected finger's neighbours and their intersection, breaking segments. Drag a finger to see the margins change.",
             ViewStage::Verify => "The certified SE(2) verifier (translations and rotations of the true object, not its hull): the obstacles O_i(θ) per slice with the start's free cell, the verdict, d_t, d* and ω*, and an escape path when there is one.",
             ViewStage::Replay => "The plan executed in rapier (the planner's replay): fingers start ω·b outside along their normals and contract on the true object, moved by the perception error and pushed by escape probes.",

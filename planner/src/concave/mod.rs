@@ -21,7 +21,7 @@ pub mod pockets;
 pub mod research;
 
 pub use pockets::{pockets, Pocket};
-pub use research::{research, Candidate, HullFinger, Research, ResearchedFinger};
+pub use research::{research, Candidate, Fate, HullFinger, Research, ResearchedFinger, Trial};
 
 use crate::boundary::BoundaryCloud;
 use crate::etplanning::Attempt;
@@ -45,8 +45,14 @@ pub struct ConcaveParams {
     /// products are thinned evenly (every `s`-th candidate of each pocket).
     pub max_combinations: usize,
     /// Most verifier calls per hull plan (default 32; each combination costs one translational
-    /// call and, when that is caged, one SE(2) call).
+    /// call and, when that is caged, one SE(2) call; checked before each combination, so a
+    /// combination's two calls are never split).
     pub max_verifications: usize,
+    /// Most verifier calls per plan, over every hull plan re-searched and the refinements
+    /// (default 64). When it binds, the attempt's note says "verifier cap reached after K of
+    /// the N re-searched sets" and the search moves on (or falls back to the hull plan): the
+    /// cap bounds the worst-case time, never what counts as certified.
+    pub max_plan_verifications: usize,
     /// A contact is on the object when it lies within this distance of the true outline,
     /// relative to the bounding-box diagonal (default 1e-9); traced outlines add the
     /// Douglas–Peucker ε (their hull edges follow the simplified outline).
@@ -69,6 +75,7 @@ impl Default for ConcaveParams {
             candidate_step_rel: 1.0,
             max_combinations: 20_000,
             max_verifications: 32,
+            max_plan_verifications: 64,
             on_object_rel: 1e-9,
             refine_undecided: 2,
             margins: true,

@@ -16,7 +16,7 @@ use super::ConcaveParams;
 use crate::boundary::{BoundaryCloud, NormalEstimate};
 use crate::kernel::{edge_normal, Vec2};
 use crate::margin::{closure, scatter, ScatterKind};
-use crate::verify::{Pose, Verdict, Verifier};
+use crate::verify::{Decision, Pose, Verifier};
 
 /// A finger of the hull plan, as Algorithm 1 chose it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,6 +63,74 @@ pub struct ResearchedFinger {
     pub pocket: Option<usize>,
 }
 
+/// What became of one combination of candidates (the re-search's trace, the viewer's
+/// candidate stage).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fate {
+    /// Its normals do not positively span the plane (no equilibrium `Σ ω_i n_i = 0`, `ω_i > 0`).
+    NotInEquilibrium,
+    /// In equilibrium but never verified: the verifier cap was reached first, or a set of less
+    /// scatter was certified.
+    NotTried,
+    /// A finger overlaps the true object at the planned pose.
+    Collides,
+    /// The translational verdict (rotation fixed, one slice) is not caged: it escapes by
+    /// translating alone (`undecided` false) or is undecided. SE(2)-caged implies
+    /// translation-caged, so no SE(2) verdict was spent.
+    Translates {
+        /// Whether the translational verdict was undecided rather than a certified escape.
+        undecided: bool,
+    },
+    /// Certified escaping in SE(2) at `slices` orientation slices.
+    Escapes {
+        /// `M` of the verdict.
+        slices: usize,
+    },
+    /// Neither side certified up to `slices` orientation slices.
+    Undecided {
+        /// The largest `M` tried.
+        slices: usize,
+    },
+    /// Certified caged on the true object at `slices` slices: the plan's set (the first
+    /// certified in least-scatter order, so no other set is ever certified and not chosen).
+    Chosen {
+        /// `M` of the certifying verdict.
+        slices: usize,
+    },
+}
+
+impl Fate {
+    /// A word for it: `not in equilibrium`, `not tried`, `collides`, `translates`,
+    /// `escapes`, `undecided` or `chosen`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Fate::NotInEquilibrium => "not in equilibrium",
+            Fate::NotTried => "not tried",
+            Fate::Collides => "collides",
+            Fate::Translates { undecided: false } => "escapes by translation",
+            Fate::Translates { undecided: true } => "undecided by translation",
+            Fate::Escapes { .. } => "escapes",
+            Fate::Undecided { .. } => "undecided",
+            Fate::Chosen { .. } => "certified caged, chosen",
+        }
+    }
+}
+
+/// One combination of candidates, as the re-search met it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trial {
+    /// For each movable finger ([`Research::movable`]), the index of its candidate in its
+    /// pocket's list.
+    pub choice: Vec<usize>,
+    /// Scatter of the whole set with these candidates.
+    pub scatter: f64,
+    /// What became of it.
+    pub fate: Fate,
+    /// Whether it was verified a second time with refinement (`M` doubled up to
+    /// `verify.max_slices`).
+    pub refined: bool,
+}
+
 /// What the re-search of one hull plan found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Research {
@@ -74,14 +142,26 @@ pub struct Research {
     pub certified: bool,
     /// Indices (into `fingers`) of the hull fingers that touch air.
     pub air: Vec<usize>,
+    /// Indices (into `fingers`) of the air fingers that were re-searched (their pocket has
+    /// candidates), in the order of [`Trial::choice`].
+    pub movable: Vec<usize>,
     /// Combinations enumerated.
     pub combinations: usize,
     /// Of those, in equilibrium (normals positively span the plane).
     pub in_equilibrium: usize,
     /// Verifier calls made (translational and SE(2)).
     pub verifications: usize,
+    /// Of those, SE(2) verdicts (refined ones included).
+    pub se2_verifications: usize,
+    /// Orientation slices built over every verdict (both graphs, every refinement).
+    pub slices_built: usize,
+    /// Whether the verifier cap stopped the search before every set in equilibrium was tried.
+    pub capped: bool,
     /// Orientation slices `M` of the certifying verdict (0 when not certified).
     pub slices: usize,
+    /// Every combination in the order the search met it: the sets in equilibrium by increasing
+    /// scatter (ties by candidate indices), then the others in enumeration order.
+    pub trials: Vec<Trial>,
     /// Why nothing was certified (absent when certified).
     pub note: Option<String>,
 }
@@ -102,6 +182,9 @@ pub struct Context<'a, 'v> {
     pub tolerance: f64,
     /// Scatter to minimise.
     pub scatter: ScatterKind,
+    /// Verifier calls this re-search may still make (what is left of the plan's
+    /// `max_plan_verifications`).
+    pub budget: usize,
 }
 
 /// The candidates along `pocket` at arc-length `step` from its start (its end included), for
@@ -235,6 +318,7 @@ pub fn research(
         .collect();
     // Enumerate (odometer over the lists), keep the combinations in equilibrium.
     let mut scored: Vec<(f64, Vec<usize>)> = Vec::new();
+    let mut rejected: Vec<Trial> = Vec::new();
     let mut combinations = 0usize;
     let mut digits = vec![0usize; movable.len()];
     let mut positions: Vec<Vec2> = fingers.iter().map(|f| f.position).collect();
@@ -252,8 +336,16 @@ pub fn research(
                 positions[k] = c.position;
                 normals[k] = c.normal;
             }
+            let s = scatter(&positions, ctx.scatter);
             if closure(&normals) {
-                scored.push((scatter(&positions, ctx.scatter), choice));
+                scored.push((s, choice));
+            } else {
+                rejected.push(Trial {
+                    choice,
+                    scatter: s,
+                    fate: Fate::NotInEquilibrium,
+                    refined: false,
+                });
             }
         }
         // Next combination.
@@ -272,51 +364,124 @@ pub fn research(
     }
     let in_equilibrium = scored.len();
     scored.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+    let mut trials: Vec<Trial> = scored
+        .into_iter()
+        .map(|(scatter, choice)| Trial {
+            choice,
+            scatter,
+            fate: Fate::NotTried,
+            refined: false,
+        })
+        .collect();
+    let cap = params.max_verifications.min(ctx.budget);
     let mut verifications = 0usize;
+    let mut se2 = 0usize;
+    let mut slices_built = 0usize;
+    let mut capped = false;
     let start = Pose::default();
-    let mut certified: Option<(f64, Vec<usize>)> = None;
+    let mut certified: Option<usize> = None;
     let mut slices = 0;
-    let mut undecided: Vec<(f64, Vec<usize>)> = Vec::new();
+    let mut undecided: Vec<usize> = Vec::new();
     let place = |positions: &mut Vec<Vec2>, choice: &[usize]| {
         for (j, &k) in movable.iter().enumerate() {
             positions[k] = ctx.candidates[fingers[k].pocket.expect("pocket")][choice[j]].position;
         }
     };
-    for (s, choice) in scored {
-        if verifications >= params.max_verifications {
+    // First pass at `verify.slices`, least scatter first: the translational verdict (one slice,
+    // a necessary condition: an SE(2) cage is a translational one), then the SE(2) one. The cap
+    // is checked before each set (a set's two calls are never split).
+    for (i, trial) in trials.iter_mut().enumerate() {
+        if verifications >= cap {
+            capped = true;
             break;
         }
-        place(&mut positions, &choice);
+        place(&mut positions, &trial.choice);
         verifications += 1;
-        let t = ctx.verifier.translational(&positions, start, None);
-        if !t.is_ok_and(|v| v.verdict.is_caged()) {
-            continue;
+        let t = ctx.verifier.decide(&positions, start, true);
+        if let Ok(d) = &t {
+            slices_built += d.stats.slices_built;
+        }
+        match t.map(|d| d.decision) {
+            Ok(Decision::Caged) => {}
+            Ok(Decision::Collides) => {
+                trial.fate = Fate::Collides;
+                continue;
+            }
+            Ok(Decision::Undecided) => {
+                trial.fate = Fate::Translates { undecided: true };
+                continue;
+            }
+            Ok(Decision::Escapes) => {
+                trial.fate = Fate::Translates { undecided: false };
+                continue;
+            }
+            Err(_) => {
+                trial.fate = Fate::Translates { undecided: true };
+                continue;
+            }
         }
         verifications += 1;
-        match ctx.verifier.verify(&positions, start, None) {
-            Ok(v) if v.verdict.is_caged() => {
-                certified = Some((s, choice));
-                slices = v.slices;
-                break;
+        se2 += 1;
+        match ctx.verifier.decide(&positions, start, false) {
+            Ok(d) => {
+                slices_built += d.stats.slices_built;
+                match d.decision {
+                    Decision::Caged => {
+                        trial.fate = Fate::Chosen { slices: d.slices };
+                        certified = Some(i);
+                        slices = d.slices;
+                        break;
+                    }
+                    Decision::Undecided => {
+                        trial.fate = Fate::Undecided { slices: d.slices };
+                        undecided.push(i);
+                    }
+                    Decision::Escapes => trial.fate = Fate::Escapes { slices: d.slices },
+                    Decision::Collides => trial.fate = Fate::Collides,
+                }
             }
-            Ok(v) if matches!(v.verdict, Verdict::Undecided { .. }) => undecided.push((s, choice)),
-            _ => {}
+            Err(_) => trial.fate = Fate::Undecided { slices: 0 },
         }
     }
+    // Second pass: the least-scatter undecided sets, refined.
     if certified.is_none() {
-        for (s, choice) in undecided.into_iter().take(params.refine_undecided) {
-            place(&mut positions, &choice);
+        for i in undecided.into_iter().take(params.refine_undecided) {
+            if verifications >= ctx.budget {
+                capped = true;
+                break;
+            }
+            let trial = &mut trials[i];
+            place(&mut positions, &trial.choice);
             verifications += 1;
-            if let Ok(v) = ctx.refining.verify(&positions, start, None) {
-                if v.verdict.is_caged() {
-                    certified = Some((s, choice));
-                    slices = v.slices;
+            se2 += 1;
+            trial.refined = true;
+            if let Ok(d) = ctx.refining.decide(&positions, start, false) {
+                slices_built += d.stats.slices_built;
+                trial.fate = match d.decision {
+                    Decision::Caged => Fate::Chosen { slices: d.slices },
+                    Decision::Escapes => Fate::Escapes { slices: d.slices },
+                    Decision::Collides => Fate::Collides,
+                    Decision::Undecided => Fate::Undecided { slices: d.slices },
+                };
+                if d.decision == Decision::Caged {
+                    certified = Some(i);
+                    slices = d.slices;
                     break;
                 }
             }
         }
     }
-    match certified {
+    let chosen = certified.map(|i| (trials[i].scatter, trials[i].choice.clone()));
+    trials.extend(rejected);
+    let stats = Stats {
+        combinations,
+        in_equilibrium,
+        verifications,
+        se2,
+        slices_built,
+        capped,
+    };
+    match chosen {
         Some((s, choice)) => {
             for (j, &k) in movable.iter().enumerate() {
                 let c = ctx.candidates[fingers[k].pocket.expect("pocket")][choice[j]];
@@ -327,17 +492,7 @@ pub fn research(
                 f.researched = true;
                 f.on_object = true;
             }
-            Research {
-                fingers,
-                scatter: s,
-                certified: true,
-                air,
-                combinations,
-                in_equilibrium,
-                verifications,
-                slices,
-                note: None,
-            }
+            stats.into_research(fingers, s, true, air, movable, slices, trials, None)
         }
         None => {
             let pos: Vec<Vec2> = fingers.iter().map(|f| f.position).collect();
@@ -354,25 +509,69 @@ pub fn research(
                     if air.len() == 1 { "es" } else { "" }
                 )
             };
+            let tried = trials
+                .iter()
+                .filter(|t| !matches!(t.fate, Fate::NotTried | Fate::NotInEquilibrium))
+                .count();
             let why = if in_equilibrium == 0 {
                 format!("none of {combinations} re-searched sets is in equilibrium")
+            } else if capped {
+                format!(
+                    "verifier cap reached after {tried} of the {in_equilibrium} re-searched \
+                     sets in equilibrium ({verifications} verifier calls), none certified caged \
+                     on the true object"
+                )
             } else {
                 format!(
                     "none of the {in_equilibrium} re-searched sets in equilibrium \
                      ({verifications} verifier calls) is certified caged on the true object"
                 )
             };
-            Research {
-                scatter: scatter(&pos, ctx.scatter),
-                fingers,
-                certified: false,
-                air,
-                combinations,
-                in_equilibrium,
-                verifications,
-                slices: 0,
-                note: Some(format!("{touching}; {why}")),
-            }
+            let note = Some(format!("{touching}; {why}"));
+            let s = scatter(&pos, ctx.scatter);
+            stats.into_research(fingers, s, false, air, movable, 0, trials, note)
+        }
+    }
+}
+
+/// The counters of one re-search.
+struct Stats {
+    combinations: usize,
+    in_equilibrium: usize,
+    verifications: usize,
+    se2: usize,
+    slices_built: usize,
+    capped: bool,
+}
+
+impl Stats {
+    #[allow(clippy::too_many_arguments)]
+    fn into_research(
+        self,
+        fingers: Vec<ResearchedFinger>,
+        scatter: f64,
+        certified: bool,
+        air: Vec<usize>,
+        movable: Vec<usize>,
+        slices: usize,
+        trials: Vec<Trial>,
+        note: Option<String>,
+    ) -> Research {
+        Research {
+            fingers,
+            scatter,
+            certified,
+            air,
+            movable,
+            combinations: self.combinations,
+            in_equilibrium: self.in_equilibrium,
+            verifications: self.verifications,
+            se2_verifications: self.se2,
+            slices_built: self.slices_built,
+            capped: self.capped,
+            slices,
+            trials,
+            note,
         }
     }
 }

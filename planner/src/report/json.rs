@@ -186,8 +186,14 @@ pub struct FingerJson {
     pub contact: Xy,
     /// Outward normal.
     pub normal: Xy,
-    /// Finger margin `a_k` (the hull plan's, for a concave target).
+    /// Finger margin `a_k` of the finger as placed, in the hull's difference body (the length
+    /// of its breaking segment). For a re-searched concave plan: at the moved fingers, the hull
+    /// model's number, not a certified tolerance (that is `concave.d_t` / `concave.d_star`).
     pub margin: f64,
+    /// Concave targets only: the hull plan's `a_k` at the pivot the finger started from
+    /// (`result.margin` is `b_hull`, the least of these).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hull_margin: Option<f64>,
     /// Whether the concave re-search moved it into a pocket.
     #[serde(default)]
     pub researched: bool,
@@ -296,6 +302,7 @@ pub fn plan_json(r: &PlanReport) -> PlanJson {
                         contact: xy(f.contact),
                         normal: xy(f.normal),
                         margin: f.margin,
+                        hull_margin: r.concave.as_ref().map(|_| f.hull_margin),
                         researched: f.researched,
                         on_object: f.on_object,
                     })

@@ -56,6 +56,10 @@ pub const CONCAVE_POCKETS: &str = "concave/pockets";
 /// Points2D, `stage` = plan: the fingers the concave re-search moved into a pocket (label: the
 /// finger index), in their own colour.
 pub const CONCAVE_RESEARCHED: &str = "concave/researched";
+/// Points2D, `stage` = plan: the pocket candidates of the plan's re-search, one point per
+/// candidate of each re-searched finger (label: `finger k #i` and the best fate a combination
+/// holding it reached), coloured by that fate.
+pub const CONCAVE_CANDIDATES: &str = "concave/candidates";
 /// LineStrips2D on `theta`: the obstacles `O_i(θ_k)` of the fingers (drawn at the reference
 /// point: strip positions are `c + t` for the blocked translations `t`), one colour per finger.
 pub const VERIFY_OBSTACLES: &str = "verify/obstacles";

@@ -39,6 +39,10 @@ pub const DIFFERENCE_BODY_COLOR: [u8; 4] = [120, 120, 255, 255];
 pub const POCKET_COLOR: [u8; 4] = [0, 200, 220, 200];
 /// Fingers re-searched into a pocket (`concave/researched`): magenta.
 pub const RESEARCHED_COLOR: [u8; 4] = [255, 0, 200, 255];
+/// Pocket candidates (`concave/candidates`) in no verified combination: grey.
+pub const CANDIDATE_UNTRIED_COLOR: [u8; 4] = [150, 150, 150, 255];
+/// Pocket candidates in a verified combination, none certified: orange.
+pub const CANDIDATE_REFUTED_COLOR: [u8; 4] = [255, 150, 60, 255];
 
 #[cfg(test)]
 mod tests {

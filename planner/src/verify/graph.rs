@@ -19,7 +19,9 @@
 use super::object::Contours;
 use super::slices::{Engine, Grid, Location, Slice};
 use super::VerifyError;
-use super::{check_input, path, Pose, SearchStats, Side, Verdict, Verification, Verifier};
+use super::{
+    check_input, path, Decided, Decision, Pose, SearchStats, Side, Verdict, Verification, Verifier,
+};
 use crate::kernel::{Vec2, CONTACT_REL_TOL, VERIFY_SNAP_UNITS};
 use std::collections::{HashMap, VecDeque};
 use std::f64::consts::{PI, TAU};
@@ -303,6 +305,89 @@ pub(crate) fn decide(
         }
         m *= 2;
     }
+}
+
+/// [`decide`] without escape paths (see [`Decision`]): the same attempts and refinement, the
+/// same upper graph (so the same cage verdicts), the lower graph's search but no path.
+pub(crate) fn classify(
+    v: &mut Verifier<'_>,
+    fingers: &[Vec2],
+    start: Pose,
+    one_slice: bool,
+) -> Result<Decided, VerifyError> {
+    check_input(fingers, start)?;
+    let rho = v.rho();
+    let mut m = if one_slice { 1 } else { v.params.slices };
+    let mut out = Decided {
+        decision: Decision::Caged,
+        slices: m,
+        stats: SearchStats::default(),
+    };
+    let contact = CONTACT_REL_TOL * rho;
+    if v.object
+        .overlapping_finger(start, fingers, v.radius, contact)
+        .is_some()
+    {
+        out.decision = Decision::Collides;
+        return Ok(out);
+    }
+    let setup = Setup::new(v, fingers, start, delta_for(rho, m))?;
+    loop {
+        out.slices = m;
+        out.decision = classify_attempt(v, &setup, start, m, &mut out.stats)?;
+        let last = one_slice || m * 2 > v.params.max_slices;
+        if last || out.decision != Decision::Undecided {
+            return Ok(out);
+        }
+        m *= 2;
+    }
+}
+
+/// One attempt of [`classify`]: [`attempt`] without the path.
+fn classify_attempt(
+    v: &mut Verifier<'_>,
+    setup: &Setup,
+    start: Pose,
+    m: usize,
+    stats: &mut SearchStats,
+) -> Result<Decision, VerifyError> {
+    stats.attempts += 1;
+    let rho = v.rho();
+    let delta = delta_for(rho, m);
+    let tol = v.params.arc_tolerance * rho;
+    let sigma = v.params.simplify_tolerance * rho;
+    let r = v.radius;
+    let q_up = v
+        .offsets
+        .get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
+    let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
+    let upper = up.search(setup.start, &setup.grid, None)?;
+    stats.slices_built += up.built;
+    match upper {
+        Outcome::Exhausted { cells } => {
+            stats.upper_cells += cells;
+            return Ok(Decision::Caged);
+        }
+        Outcome::Reached { ref nodes, .. } => stats.upper_cells += nodes.len(),
+        Outcome::NoStart => {}
+    }
+    let q_lo = v
+        .offsets
+        .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
+    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
+    let (lower, _) = lower_search(v, &mut low, setup, start, delta, None)?;
+    stats.slices_built += low.built;
+    Ok(match lower {
+        Outcome::Reached { nodes, .. } => {
+            stats.lower_cells += nodes.len();
+            Decision::Escapes
+        }
+        Outcome::Exhausted { cells } => {
+            stats.lower_cells += cells;
+            Decision::Undecided
+        }
+        Outcome::NoStart => Decision::Undecided,
+    })
 }
 
 /// One attempt at `M` slices: the upper search, then (if needed) the lower one and the path.

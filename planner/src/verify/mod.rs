@@ -33,6 +33,9 @@ use crate::kernel::Vec2;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
 
+/// Fewest orientation slices `M` the verifier accepts.
+pub const MIN_SLICES: usize = 4;
+
 /// Tunables of the verifier. Lengths are relative to `ρ` (the object's radius about its
 /// reference point, fingers included), so one set of defaults serves metres and pixels alike.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -110,7 +113,7 @@ impl VerifyParams {
     /// Checks every field, listing every problem at once.
     pub fn validate(&self) -> Result<(), VerifyError> {
         let mut problems = Vec::new();
-        if self.slices < 4 {
+        if self.slices < MIN_SLICES {
             problems.push(ParamProblem::TooFewSlices(self.slices));
         }
         if self.max_slices < self.slices {
@@ -224,6 +227,35 @@ impl Verdict {
     pub fn escapes(&self) -> bool {
         matches!(self, Verdict::Escapes { .. })
     }
+}
+
+/// A verdict without its escape path: which side (if any) the slice graphs certify. The cage
+/// side is the very computation of [`Verdict::Caged`] (the upper graph); an escape is the lower
+/// graph reaching outside, whose chain of cells is a free path by construction (DESIGN §6.2), but
+/// it is not built into waypoints nor checked with parry. The concave re-search uses it: it only
+/// accepts `Caged`, so skipping the path never certifies anything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Decision {
+    /// Certified caged (upper graph exhausted).
+    Caged,
+    /// Certified escaping (lower graph reached outside), path not built.
+    Escapes,
+    /// Neither, up to the refinement limit.
+    Undecided,
+    /// A finger overlaps the object at the start pose.
+    Collides,
+}
+
+/// The result of [`Verifier::decide`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decided {
+    /// What the graphs certify.
+    pub decision: Decision,
+    /// `M` of the attempt that decided (the last one tried when undecided); 1 for one slice.
+    pub slices: usize,
+    /// Work done.
+    pub stats: SearchStats,
 }
 
 /// Work done by one verification (all attempts at every `M`).
@@ -401,6 +433,20 @@ impl<'a> Verifier<'a> {
     ) -> Result<Verification, VerifyError> {
         let one_slice = self.object.is_disc();
         graph::decide(self, fingers, start, cancel, one_slice)
+    }
+
+    /// [`Decision`] of the SE(2) verdict (`translational`: rotation fixed, one slice), with the
+    /// same refinement as [`Verifier::verify`] but no escape path: the cage side is decided by
+    /// exactly the computation of [`Verifier::verify`] (same verdict bits), only cheaper when
+    /// the set is not caged.
+    pub fn decide(
+        &mut self,
+        fingers: &[Vec2],
+        start: Pose,
+        translational: bool,
+    ) -> Result<Decided, VerifyError> {
+        let one_slice = translational || self.object.is_disc();
+        graph::classify(self, fingers, start, one_slice)
     }
 
     /// The translational verdict (see [`translational`]).
