@@ -199,15 +199,11 @@ pub fn plan_with_recorder(
         &params.concave,
     );
     let c = &params.concave;
-    let flat = VerifyParams {
-        max_slices: c.verify.slices,
-        ..c.verify.clone()
-    };
     let bad = |e: crate::verify::VerifyError| {
         PlanError::InvalidParams(vec![ParamProblem::Concave(e.to_string())])
     };
-    let mut verifier = Verifier::new(&setup.object, params.finger_radius, &flat).map_err(bad)?;
-    let mut refining =
+    // One verifier for every re-search of the plan: its offsets are computed once.
+    let mut verifier =
         Verifier::new(&setup.object, params.finger_radius, &c.verify).map_err(bad)?;
     let mut researches: Vec<(usize, Research)> = Vec::new();
     let mut research_ms = 0.0;
@@ -233,7 +229,6 @@ pub fn plan_with_recorder(
                 pockets: &setup.pockets,
                 candidates: &setup.candidates,
                 verifier: &mut verifier,
-                refining: &mut refining,
                 tolerance: setup.tolerance,
                 scatter: params.scatter,
                 budget: params
@@ -362,7 +357,6 @@ pub fn plan_with_recorder(
         margins_millis,
     };
     drop(verifier);
-    drop(refining);
     timing.total = ms(t0);
     let report = PlanReport {
         shape: shape.clone(),

@@ -174,10 +174,9 @@ pub struct Context<'a, 'v> {
     pub pockets: &'a [Pocket],
     /// Candidates of each pocket.
     pub candidates: &'a [Vec<Candidate>],
-    /// The verifier on the true object, without refinement.
+    /// The verifier on the true object (its `max_slices` is the second pass's refinement
+    /// limit; the first pass stays at its `slices`).
     pub verifier: &'a mut Verifier<'v>,
-    /// The verifier on the true object, with refinement (second pass).
-    pub refining: &'a mut Verifier<'v>,
     /// Distance within which a contact counts as on the outline.
     pub tolerance: f64,
     /// Scatter to minimise.
@@ -422,7 +421,8 @@ pub fn research(
         }
         verifications += 1;
         se2 += 1;
-        match ctx.verifier.decide(&positions, start, false) {
+        let first = ctx.verifier.params().slices;
+        match ctx.verifier.decide_within(&positions, start, false, first) {
             Ok(d) => {
                 slices_built += d.stats.slices_built;
                 match d.decision {
@@ -455,7 +455,7 @@ pub fn research(
             verifications += 1;
             se2 += 1;
             trial.refined = true;
-            if let Ok(d) = ctx.refining.decide(&positions, start, false) {
+            if let Ok(d) = ctx.verifier.decide(&positions, start, false) {
                 slices_built += d.stats.slices_built;
                 trial.fate = match d.decision {
                     Decision::Caged => Fate::Chosen { slices: d.slices },

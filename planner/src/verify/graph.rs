@@ -314,6 +314,7 @@ pub(crate) fn classify(
     fingers: &[Vec2],
     start: Pose,
     one_slice: bool,
+    max_slices: usize,
 ) -> Result<Decided, VerifyError> {
     check_input(fingers, start)?;
     let rho = v.rho();
@@ -335,7 +336,7 @@ pub(crate) fn classify(
     loop {
         out.slices = m;
         out.decision = classify_attempt(v, &setup, start, m, &mut out.stats)?;
-        let last = one_slice || m * 2 > v.params.max_slices;
+        let last = one_slice || m * 2 > max_slices;
         if last || out.decision != Decision::Undecided {
             return Ok(out);
         }

@@ -445,8 +445,23 @@ impl<'a> Verifier<'a> {
         start: Pose,
         translational: bool,
     ) -> Result<Decided, VerifyError> {
+        let max = self.params.max_slices;
+        self.decide_within(fingers, start, translational, max)
+    }
+
+    /// [`Verifier::decide`] refining `M` only while it stays at most `max_slices` (at most
+    /// `params.max_slices`; `params.slices` or less: no refinement). One verifier then serves a
+    /// search's unrefined and refined verdicts and computes each offset once.
+    pub fn decide_within(
+        &mut self,
+        fingers: &[Vec2],
+        start: Pose,
+        translational: bool,
+        max_slices: usize,
+    ) -> Result<Decided, VerifyError> {
         let one_slice = translational || self.object.is_disc();
-        graph::classify(self, fingers, start, one_slice)
+        let max = max_slices.min(self.params.max_slices);
+        graph::classify(self, fingers, start, one_slice, max)
     }
 
     /// The translational verdict (see [`translational`]).
