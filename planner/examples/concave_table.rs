@@ -172,6 +172,20 @@ fn main() {
                 c.note
             );
             println!("    [{}]", searches.join("; "));
+            if std::env::var_os("TRIALS").is_some() {
+                for (n, r) in &c.researches {
+                    for t in r.trials.iter().filter(|t| t.slices_built > 0) {
+                        println!(
+                            "      {n}f {:?} scatter {:.4}: {:?}{} — {} slices",
+                            t.choice,
+                            t.scatter,
+                            t.fate,
+                            if t.refined { " (refined)" } else { "" },
+                            t.slices_built
+                        );
+                    }
+                }
+            }
         }
     }
     let pct = |k: usize| 100.0 * k as f64 / total.max(1) as f64;

@@ -403,7 +403,8 @@ fn the_research_trace_accounts_for_every_combination_and_call() {
 }
 
 /// The verifier cap per plan binds honestly: with room for one call, the re-search stops after
-/// one candidate, says so, and nothing is certified that the verifier did not certify.
+/// one candidate (its translational and SE(2) calls are never split), says so, and the C (whose
+/// sets need refinement) is not certified.
 #[test]
 fn the_plan_verifier_cap_is_reported_when_it_binds() {
     let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
@@ -412,10 +413,10 @@ fn the_plan_verifier_cap_is_reported_when_it_binds() {
     let r = plan(&shape, &params).unwrap();
     let c = r.concave.as_ref().unwrap();
     let total: usize = c.researches.iter().map(|(_, r)| r.verifications).sum();
-    assert!(total <= 1, "{total} calls");
+    assert!(total <= 2, "{total} calls");
     assert!(
         !c.certified,
-        "one translational call certifies nothing in SE(2)"
+        "the C's first set is undecided at M = 360 and the cap leaves no refinement"
     );
     assert!(c.researches.iter().any(|(_, r)| r.capped));
     assert!(
@@ -477,4 +478,48 @@ fn decide_agrees_with_the_full_verifier() {
         }
     }
     assert!(checked >= 12, "{checked}");
+}
+
+/// DejaVu C reports `d* = 0` (issue 10, open point 5), and that is right: its certified set
+/// holds the C only at contact. The plan is certified caged at `d = 0` (checked again here); the
+/// bisection finds no positive offset certified caged in SE(2), while the fingers pushed out by
+/// the bracket's upper end let the C escape by a checked rotation-and-translation path; the
+/// translational margin `d_t` is positive (translating alone, the C stays caged up to `d_t`).
+/// Not a corner case of the bisection (its `d = 0` verdict is a real cage) nor contact (the
+/// start is collision-free and every finger touches).
+#[test]
+fn the_c_is_caged_only_at_contact_so_its_d_star_is_zero() {
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    assert!(c.certified, "{}", c.note);
+    let m = c.margins.as_ref().expect("margins");
+    let ds = m.d_star.as_ref().expect("d* bracket");
+    let dt = m.d_t.as_ref().expect("d_t bracket");
+    let (pos, _, normals) = fingers(&r);
+    let res = c.chosen().unwrap();
+    let slices = res.slices.max(360);
+    let vp = VerifyParams {
+        slices,
+        max_slices: slices,
+        ..VerifyParams::default()
+    };
+    let object = TrueObject::new(&shape);
+    eprintln!(
+        "d* {ds:?} d_t {dt:?} slices {slices} rho {}",
+        object.rho(0.0)
+    );
+    assert_eq!(ds.caged, 0.0, "{ds:?}");
+    assert!(dt.caged > 0.0, "{dt:?}");
+    let at = |d: f64| -> Vec<Vec2> { pos.iter().zip(&normals).map(|(p, n)| p + n * d).collect() };
+    let v0 = verify::verify(&object, &at(0.0), 0.0, Pose::default(), &vp).unwrap();
+    assert!(v0.verdict.is_caged(), "{:?}", v0.verdict);
+    let e = ds.escapes.expect("a certified escape bounds d* from above");
+    let ve = verify::verify(&object, &at(e), 0.0, Pose::default(), &vp).unwrap();
+    assert!(ve.verdict.escapes(), "{:?}", ve.verdict);
+    // The escape needs rotation: translating alone the C stays caged there.
+    let te = verify::translational(&object, &at(e), 0.0, Pose::default(), &vp).unwrap();
+    assert!(te.verdict.is_caged(), "{:?}", te.verdict);
+    // The bracket is tight: the escape opens within 2 % of ρ (0.0059 of ρ = 0.43).
+    assert!(e < 0.02 * object.rho(0.0), "{e}");
 }

@@ -129,6 +129,8 @@ pub struct Trial {
     /// Whether it was verified a second time with refinement (`M` doubled up to
     /// `verify.max_slices`).
     pub refined: bool,
+    /// Orientation slices its verdicts built (both graphs, every attempt): the work it cost.
+    pub slices_built: usize,
 }
 
 /// What the re-search of one hull plan found.
@@ -344,6 +346,7 @@ pub fn research(
                     scatter: s,
                     fate: Fate::NotInEquilibrium,
                     refined: false,
+                    slices_built: 0,
                 });
             }
         }
@@ -370,6 +373,7 @@ pub fn research(
             scatter,
             fate: Fate::NotTried,
             refined: false,
+            slices_built: 0,
         })
         .collect();
     let cap = params.max_verifications.min(ctx.budget);
@@ -399,6 +403,7 @@ pub fn research(
         let t = ctx.verifier.decide(&positions, start, true);
         if let Ok(d) = &t {
             slices_built += d.stats.slices_built;
+            trial.slices_built += d.stats.slices_built;
         }
         match t.map(|d| d.decision) {
             Ok(Decision::Caged) => {}
@@ -425,6 +430,7 @@ pub fn research(
         match ctx.verifier.decide_within(&positions, start, false, first) {
             Ok(d) => {
                 slices_built += d.stats.slices_built;
+                trial.slices_built += d.stats.slices_built;
                 match d.decision {
                     Decision::Caged => {
                         trial.fate = Fate::Chosen { slices: d.slices };
@@ -457,6 +463,7 @@ pub fn research(
             trial.refined = true;
             if let Ok(d) = ctx.verifier.decide(&positions, start, false) {
                 slices_built += d.stats.slices_built;
+                trial.slices_built += d.stats.slices_built;
                 trial.fate = match d.decision {
                     Decision::Caged => Fate::Chosen { slices: d.slices },
                     Decision::Escapes => Fate::Escapes { slices: d.slices },
