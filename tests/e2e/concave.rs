@@ -51,6 +51,10 @@ fn a_concave_recording_holds_its_pockets_and_researched_fingers() {
             .iter()
             .position(|q| q == p)
             .expect("a re-searched finger is one of the candidates");
-        assert_eq!(colors[i], [255, 0, 200, 255], "the chosen candidate's colour");
+        assert_eq!(
+            colors[i],
+            [255, 0, 200, 255],
+            "the chosen candidate's colour"
+        );
     }
 }

@@ -2,12 +2,14 @@
 //! the frame, so no panel mutates the session while it is being drawn.
 
 use super::export::ExportKind;
-use super::session::{shape_list, ShapeSource};
+use super::session::{shape_list, solid_list, ShapeSource};
 use super::state::Settings;
 use super::stepper::ViewStage;
 use caging_planner::kernel::Vec2;
 use caging_planner::plan::PlanParams;
 use caging_planner::search::SolverKind;
+use caging_planner::spatial::etplanning::SpatialParams;
+use caging_planner::spatial::search::SpatialSolver;
 use caging_planner::tau::TauRule;
 use caging_planner::tunables::{Choice, Tunable, TunableValue};
 use egui::{DragValue, Ui};
@@ -50,6 +52,8 @@ pub enum Command {
         /// Index into its trials.
         trial: usize,
     },
+    /// Select a face of a 3D plan's finger hull (its C-obstacles are drawn), or none.
+    SelectFace(Option<usize>),
     /// Play / pause the generation playback.
     TogglePlay,
     /// Run the physics replay of the plan.
@@ -121,7 +125,44 @@ pub fn stepper_bar(ui: &mut Ui, settings: &Settings, dirty: bool, commands: &mut
     });
 }
 
-/// The shape list, the file dialog button and the drop hint.
+/// The GA generation controls of the search stage (2D and 3D): first, previous, next, last,
+/// play/pause (Space) and a slider over generations `0..=last`, `g` shown.
+pub fn generation_controls(
+    ui: &mut Ui,
+    g: usize,
+    last: usize,
+    playing: bool,
+    commands: &mut Vec<Command>,
+) {
+    ui.horizontal(|ui| {
+        let mut go = |ui: &mut Ui, label: &str, hover: &str, to: usize| {
+            if ui.button(label).on_hover_text(hover).clicked() {
+                commands.push(Command::SetGeneration(to));
+            }
+        };
+        go(ui, "first", "the first generation", 0);
+        go(ui, "prev", "the previous generation", g.saturating_sub(1));
+        go(ui, "next", "the next generation", (g + 1).min(last));
+        go(ui, "last", "the last generation (the plan's)", last);
+        if ui
+            .button(if playing { "pause" } else { "play" })
+            .on_hover_text("Space")
+            .clicked()
+        {
+            commands.push(Command::TogglePlay);
+        }
+    });
+    let mut shown = g;
+    if ui
+        .add(egui::Slider::new(&mut shown, 0..=last).text("generation"))
+        .changed()
+    {
+        commands.push(Command::SetGeneration(shown));
+    }
+}
+
+/// The shape list (planar shapes, then the 3D targets under their own header), the file
+/// dialog button and the drop hint.
 pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Command>) {
     ui.heading("Shape");
     for s in shape_list() {
@@ -129,10 +170,19 @@ pub fn shapes_panel(ui: &mut Ui, current: &ShapeSource, commands: &mut Vec<Comma
             commands.push(Command::Open(s));
         }
     }
+    egui::CollapsingHeader::new("3D targets (meshes)")
+        .default_open(current.is_spatial())
+        .show(ui, |ui| {
+            for s in solid_list() {
+                if ui.selectable_label(&s == current, s.label()).clicked() {
+                    commands.push(Command::Open(s));
+                }
+            }
+        });
     if ui.button("Open file…").clicked() {
         commands.push(Command::OpenFileDialog);
     }
-    ui.small("or drop a .json outline or .png mask on the window");
+    ui.small("or drop a .json outline, .png mask or .obj/.stl mesh on the window");
 }
 
 /// Sensor resolution a user starts from when switching the paper's τ rule from "from the
@@ -149,19 +199,54 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
     ui.heading("Parameters");
     let ga_runs = p.solver.resolve(p.pivots) == SolverKind::Ga;
     tau_rule(ui, &mut p.tau);
+    tunable_groups(ui, "params", p.tunables(), |group| {
+        group == "plan" || group == "τ" || (group == "GA" && ga_runs)
+    });
+    if ui.button("Defaults").clicked() {
+        *p = PlanParams::default();
+    }
+    *p != before
+}
+
+/// The 3D planner's parameters, generated from [`SpatialParams::tunables`] as the 2D panel is
+/// from [`PlanParams::tunables`] (bounded by the ranges validation accepts). Returns whether
+/// any changed.
+pub fn params3d_panel(ui: &mut Ui, p: &mut SpatialParams) -> bool {
+    let before = p.clone();
+    ui.heading("3D parameters");
+    let pivots = p.pivots.count;
+    let ga_runs =
+        (p.min_fingers..=p.max_fingers).any(|n| p.solver.resolve(pivots, n) == SpatialSolver::Ga);
+    tunable_groups(ui, "params3d", p.tunables(), |group| {
+        group == "plan" || group == "τ" || (group == "GA" && ga_runs)
+    });
+    if ui.button("Defaults").clicked() {
+        *p = SpatialParams::default();
+    }
+    *p != before
+}
+
+/// Tunables grouped as the planner lists them, one collapsing grid per group (`open` says which
+/// start open).
+fn tunable_groups(
+    ui: &mut Ui,
+    salt: &'static str,
+    tunables: Vec<Tunable<'_>>,
+    open: impl Fn(&str) -> bool,
+) {
     let mut groups: Vec<(&'static str, Vec<Tunable<'_>>)> = Vec::new();
-    for t in p.tunables() {
+    for t in tunables {
         match groups.last_mut() {
             Some((g, list)) if *g == t.group => list.push(t),
             _ => groups.push((t.group, vec![t])),
         }
     }
     for (group, list) in groups {
-        let open = group == "plan" || group == "τ" || (group == "GA" && ga_runs);
         egui::CollapsingHeader::new(format!("{group} parameters"))
-            .default_open(open)
+            .id_salt((salt, group))
+            .default_open(open(group))
             .show(ui, |ui| {
-                egui::Grid::new(("params", group))
+                egui::Grid::new((salt, group))
                     .num_columns(2)
                     .show(ui, |ui| {
                         for t in list {
@@ -171,10 +256,6 @@ pub fn params_panel(ui: &mut Ui, settings: &mut Settings) -> bool {
                     });
             });
     }
-    if ui.button("Defaults").clicked() {
-        *p = PlanParams::default();
-    }
-    *p != before
 }
 
 /// One parameter: its name (hover: its documentation) and a widget bounded by its range.

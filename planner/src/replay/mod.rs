@@ -37,9 +37,11 @@
 pub mod disturb;
 pub mod experiment;
 pub mod render;
+pub mod scripted;
 mod world;
 
 pub use disturb::{Disturbance, PerceptionError, Probe, ProbeParams};
+pub use scripted::push_along_path;
 
 use crate::input::Shape;
 use crate::kernel::Vec2;
@@ -279,6 +281,9 @@ pub enum ReplayProblem {
     /// A replay needs at least two fingers.
     #[error("{0} fingers cannot cage anything")]
     TooFewFingers(usize),
+    /// A scripted path with no waypoint or a non-finite pose (its waypoint count).
+    #[error("an escape path needs at least one finite waypoint (got {0} waypoints, or a non-finite one)")]
+    BadPath(usize),
     /// The experiment needs a metric shape.
     #[error("{shape}: the resolution experiment needs metric units (m, cm, mm), not {units}")]
     NotMetric {
@@ -505,12 +510,7 @@ pub fn replay_setup(
     params: &ReplayParams,
     rec: &mut dyn Recorder,
 ) -> Result<ReplayResult, ReplayError> {
-    params.validate()?;
-    if setup.fingers.len() < 2 {
-        return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
-            setup.fingers.len(),
-        )]));
-    }
+    check_setup(setup, params)?;
     if !(setup.margin.is_finite() && setup.margin >= 0.0) {
         return Err(ReplayError::Params(vec![ReplayProblem::Negative {
             name: "margin",
@@ -532,15 +532,21 @@ pub fn replay_with_disturbance(
     disturbance: &Disturbance,
     rec: &mut dyn Recorder,
 ) -> Result<ReplayResult, ReplayError> {
+    check_setup(setup, params)?;
+    let mut sorted = disturbance.clone();
+    sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
+    run_checked(setup, params, &sorted, rec)
+}
+
+/// The checks every replay entry point makes: valid parameters and at least two fingers.
+pub(crate) fn check_setup(setup: &ReplaySetup, params: &ReplayParams) -> Result<(), ReplayError> {
     params.validate()?;
     if setup.fingers.len() < 2 {
         return Err(ReplayError::Params(vec![ReplayProblem::TooFewFingers(
             setup.fingers.len(),
         )]));
     }
-    let mut sorted = disturbance.clone();
-    sorted.probes.sort_by(|a, b| a.time.total_cmp(&b.time));
-    run_checked(setup, params, &sorted, rec)
+    Ok(())
 }
 
 fn run_checked(
