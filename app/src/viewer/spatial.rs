@@ -210,7 +210,7 @@ pub fn describe3d(stage: ViewStage) -> &'static str {
         ViewStage::Cspace => "Finger l's C-obstacle is O_l = p_l − A ⊕ B(r), the object mirrored and centred on the finger; pair slacks are depths in D = A ⊕ (−A) ⊕ B(2r). Select a face of the finger hull to draw three obstacles.",
         ViewStage::Search => "Algorithm 1's attempts (gmax, τ per finger count) and the GA's generations: the view shows the selected generation's best set with its finger hull.",
         ViewStage::Plan => "The chosen fingers (spheres), their hull, and for a selected face its three C-obstacles and their deepest common point c (the object moved by c is drawn faintly).",
-        ViewStage::Verify | ViewStage::Replay => "The SE(2) verifier and the physics replay are planar; the 3D plan is shown.",
+        ViewStage::Research | ViewStage::Verify | ViewStage::Replay => "The pocket re-search, the SE(2) verifier and the physics replay are planar; the 3D plan is shown.",
     }
 }
 
@@ -271,7 +271,7 @@ pub fn inspector3d(
             attempts(ui, p, show_timings);
             generations(ui, space, a, playing, commands);
         }
-        ViewStage::Plan | ViewStage::Verify | ViewStage::Replay => {
+        ViewStage::Research | ViewStage::Plan | ViewStage::Verify | ViewStage::Replay => {
             plan_summary(ui, space, a, commands);
         }
     }
