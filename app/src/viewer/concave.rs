@@ -148,7 +148,10 @@ pub fn research_panel(ui: &mut Ui, session: &Session, commands: &mut Vec<Command
     ui.horizontal(|ui| {
         ui.label("hull plan");
         for (i, (fingers, rr)) in c.researches.iter().enumerate() {
-            let label = format!("{fingers} fingers{}", if rr.certified { " ✔" } else { "" });
+            let label = format!(
+                "{fingers} fingers{}",
+                if rr.certified { ", certified" } else { "" }
+            );
             if ui.selectable_label(i == ri, label).clicked() {
                 commands.push(Command::SetTrial {
                     research: i,

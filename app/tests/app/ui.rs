@@ -501,3 +501,51 @@ fn snapshot_verify() {
     h.run_steps(3);
     h.snapshot("viewer_verify");
 }
+
+/// The research stage (issue 10): a concave target's search over pocket candidates, from the
+/// planner's own trace. It opens on the chosen combination, names its fate, and stepping
+/// shows the combination before it, whose fate is the trace's.
+#[test]
+fn the_research_stage_steps_through_the_planners_combinations() {
+    use caging_app::viewer::session::ShapeSource;
+    use caging_planner::concave::Fate;
+    GL.call_once(|| std::env::set_var("WGPU_BACKEND", "gl"));
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/concave/dejavu_U.json");
+    let settings = Settings {
+        stage: ViewStage::Research,
+        ..Settings::default()
+    };
+    let mut app = ViewerApp::new(settings, Some(ShapeSource::File(path)));
+    app.session.show_timings = false;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(SIZE[0], SIZE[1]))
+        .build_eframe(|_cc| app);
+    h.run_steps(3);
+    let (t0, before) = {
+        let s = &h.state().session;
+        let c = s
+            .analysis
+            .as_ref()
+            .unwrap()
+            .report
+            .concave
+            .as_ref()
+            .unwrap();
+        let (_, res) = &c.researches[s.research];
+        assert!(res.certified, "opens on the certified re-search");
+        assert!(matches!(res.trials[s.trial].fate, Fate::Chosen { .. }));
+        (s.trial, s.trial.checked_sub(1).map(|i| res.trials[i].fate))
+    };
+    h.get_by_label_contains(&format!("combination {t0}: certified caged, chosen"));
+    if let Some(before) = before {
+        h.get_by_label("<").click();
+        h.run_steps(2);
+        assert_eq!(h.state().session.trial, t0 - 1);
+        h.get_by_label_contains(&format!(
+            "combination {}: {}",
+            t0 - 1,
+            caging_app::viewer::concave::fate_text(&before)
+        ));
+    }
+}
