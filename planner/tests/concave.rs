@@ -333,3 +333,193 @@ fn pockets_of_the_u_hold_its_notch() {
         }
     }
 }
+
+/// The re-search's trace (the viewer's research stage reads it): one trial per combination
+/// enumerated; the sets in equilibrium first, by increasing scatter; the verifier calls
+/// counted by fate; exactly one chosen set, the plan's fingers; and every "not in
+/// equilibrium" set fails closure, checked from its normals here.
+#[test]
+fn the_research_trace_accounts_for_every_combination_and_call() {
+    use caging_planner::concave::Fate;
+    for name in ["shapes/dejavu_C", "concave/dejavu_U", "concave/key-3"] {
+        let shape = load_shape(&root().join(format!("assets/{name}.json"))).unwrap();
+        let r = plan(&shape, &PlanParams::default()).unwrap();
+        let c = r.concave.as_ref().unwrap();
+        assert!(c.certified, "{name}: {}", c.note);
+        for (n, res) in &c.researches {
+            assert_eq!(res.trials.len(), res.combinations, "{name} {n}");
+            let eq = res
+                .trials
+                .iter()
+                .take_while(|t| t.fate != Fate::NotInEquilibrium)
+                .count();
+            assert_eq!(eq, res.in_equilibrium, "{name} {n}: equilibrium sets first");
+            assert!(
+                res.trials[..eq]
+                    .windows(2)
+                    .all(|w| w[0].scatter <= w[1].scatter),
+                "{name} {n}: least scatter first"
+            );
+            let mut calls = 0;
+            for t in &res.trials {
+                let mut normals: Vec<Vec2> = res.fingers.iter().map(|f| f.normal).collect();
+                for (j, &k) in res.movable.iter().enumerate() {
+                    let p = res.fingers[k].pocket.unwrap();
+                    normals[k] = c.candidates[p][t.choice[j]].normal;
+                }
+                assert_eq!(
+                    t.fate == Fate::NotInEquilibrium,
+                    !positively_span(&normals),
+                    "{name} {n}: equilibrium of {:?}",
+                    t.choice
+                );
+                calls += match t.fate {
+                    Fate::NotInEquilibrium | Fate::NotTried => 0,
+                    Fate::Translates { .. } => 1,
+                    // A collision is found by the translational call (at contact it is).
+                    Fate::Collides => 1,
+                    Fate::Escapes { .. } | Fate::Undecided { .. } | Fate::Chosen { .. } => 2,
+                } + usize::from(t.refined);
+            }
+            assert_eq!(calls, res.verifications, "{name} {n}: verifier calls");
+            let chosen: Vec<_> = res
+                .trials
+                .iter()
+                .filter(|t| matches!(t.fate, Fate::Chosen { .. }))
+                .collect();
+            assert_eq!(chosen.len(), usize::from(res.certified), "{name} {n}");
+            if let Some(t) = chosen.first() {
+                for (j, &k) in res.movable.iter().enumerate() {
+                    let p = res.fingers[k].pocket.unwrap();
+                    assert_eq!(
+                        res.fingers[k].position,
+                        c.candidates[p][t.choice[j]].position
+                    );
+                }
+                assert_eq!(t.scatter, res.scatter);
+            }
+        }
+    }
+}
+
+/// The verifier cap per plan binds honestly: with room for one call, the re-search stops after
+/// one candidate (its translational and SE(2) calls are never split), says so, and the C (whose
+/// sets need refinement) is not certified.
+#[test]
+fn the_plan_verifier_cap_is_reported_when_it_binds() {
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let mut params = PlanParams::default();
+    params.concave.max_plan_verifications = 1;
+    let r = plan(&shape, &params).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    let total: usize = c.researches.iter().map(|(_, r)| r.verifications).sum();
+    assert!(total <= 2, "{total} calls");
+    assert!(
+        !c.certified,
+        "the C's first set is undecided at M = 360 and the cap leaves no refinement"
+    );
+    assert!(c.researches.iter().any(|(_, r)| r.capped));
+    assert!(
+        r.attempts
+            .iter()
+            .filter_map(|a| a.note.as_deref())
+            .any(|n| n.contains("verifier cap reached after")),
+        "{:?}",
+        r.attempts.iter().map(|a| &a.note).collect::<Vec<_>>()
+    );
+    // Validation refuses a zero cap.
+    params.concave.max_plan_verifications = 0;
+    assert!(plan(&shape, &params).is_err());
+}
+
+/// The path-free verdict the re-search uses decides the cage side exactly as the full verifier
+/// does (same upper graph), and its escapes are the verifier's escapes.
+#[test]
+fn decide_agrees_with_the_full_verifier() {
+    use caging_planner::verify::{Decision, Verifier};
+    let shape = load_shape(&root().join("assets/concave/dejavu_U.json")).unwrap();
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    let object = TrueObject::new(&shape);
+    let vp = VerifyParams {
+        max_slices: 360,
+        ..VerifyParams::default()
+    };
+    let mut v = Verifier::new(&object, 0.0, &vp).unwrap();
+    let mut checked = 0;
+    for (_, res) in &c.researches {
+        for t in res.trials.iter().take(6) {
+            let mut pos: Vec<Vec2> = res.fingers.iter().map(|f| f.started_at).collect();
+            for (j, &k) in res.movable.iter().enumerate() {
+                let p = res.fingers[k].pocket.unwrap();
+                pos[k] = c.candidates[p][t.choice[j]].position;
+            }
+            for translational in [true, false] {
+                let d = v.decide(&pos, Pose::default(), translational).unwrap();
+                let full = if translational {
+                    v.translational(&pos, Pose::default(), None).unwrap()
+                } else {
+                    v.verify(&pos, Pose::default(), None).unwrap()
+                };
+                let expected = match full.verdict {
+                    verify::Verdict::Caged => Decision::Caged,
+                    verify::Verdict::Escapes { .. } => Decision::Escapes,
+                    verify::Verdict::Undecided { .. } => Decision::Undecided,
+                    verify::Verdict::Collides { .. } => Decision::Collides,
+                };
+                assert_eq!(
+                    d.decision, expected,
+                    "{:?} translational {translational}",
+                    t.choice
+                );
+                assert_eq!(d.slices, full.slices);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 12, "{checked}");
+}
+
+/// DejaVu C reports `d* = 0` (issue 10, open point 5), and that is right: its certified set
+/// holds the C only at contact. The plan is certified caged at `d = 0` (checked again here); the
+/// bisection finds no positive offset certified caged in SE(2), while the fingers pushed out by
+/// the bracket's upper end let the C escape by a checked rotation-and-translation path; the
+/// translational margin `d_t` is positive (translating alone, the C stays caged up to `d_t`).
+/// Not a corner case of the bisection (its `d = 0` verdict is a real cage) nor contact (the
+/// start is collision-free and every finger touches).
+#[test]
+fn the_c_is_caged_only_at_contact_so_its_d_star_is_zero() {
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    assert!(c.certified, "{}", c.note);
+    let m = c.margins.as_ref().expect("margins");
+    let ds = m.d_star.as_ref().expect("d* bracket");
+    let dt = m.d_t.as_ref().expect("d_t bracket");
+    let (pos, _, normals) = fingers(&r);
+    let res = c.chosen().unwrap();
+    let slices = res.slices.max(360);
+    let vp = VerifyParams {
+        slices,
+        max_slices: slices,
+        ..VerifyParams::default()
+    };
+    let object = TrueObject::new(&shape);
+    eprintln!(
+        "d* {ds:?} d_t {dt:?} slices {slices} rho {}",
+        object.rho(0.0)
+    );
+    assert_eq!(ds.caged, 0.0, "{ds:?}");
+    assert!(dt.caged > 0.0, "{dt:?}");
+    let at = |d: f64| -> Vec<Vec2> { pos.iter().zip(&normals).map(|(p, n)| p + n * d).collect() };
+    let v0 = verify::verify(&object, &at(0.0), 0.0, Pose::default(), &vp).unwrap();
+    assert!(v0.verdict.is_caged(), "{:?}", v0.verdict);
+    let e = ds.escapes.expect("a certified escape bounds d* from above");
+    let ve = verify::verify(&object, &at(e), 0.0, Pose::default(), &vp).unwrap();
+    assert!(ve.verdict.escapes(), "{:?}", ve.verdict);
+    // The escape needs rotation: translating alone the C stays caged there.
+    let te = verify::translational(&object, &at(e), 0.0, Pose::default(), &vp).unwrap();
+    assert!(te.verdict.is_caged(), "{:?}", te.verdict);
+    // The bracket is tight: the escape opens within 2 % of ρ (0.0059 of ρ = 0.43).
+    assert!(e < 0.02 * object.rho(0.0), "{e}");
+}

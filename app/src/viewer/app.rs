@@ -524,6 +524,10 @@ impl ViewerApp {
                 Some(s) => s.set_generation(g),
                 None => self.session.generation = g,
             },
+            Command::SetTrial { research, trial } => {
+                self.session.research = research;
+                self.session.trial = trial;
+            }
             Command::SelectFace(f) => {
                 if let Some(s) = self.space.as_mut() {
                     s.view.selected = f;

@@ -45,6 +45,13 @@ pub enum Command {
     ResetFingers,
     /// Select a GA generation.
     SetGeneration(usize),
+    /// Show combination `trial` of re-search `research` (the research stage).
+    SetTrial {
+        /// Index into the concave report's re-searches.
+        research: usize,
+        /// Index into its trials.
+        trial: usize,
+    },
     /// Select a face of a 3D plan's finger hull (its C-obstacles are drawn), or none.
     SelectFace(Option<usize>),
     /// Play / pause the generation playback.
@@ -272,6 +279,7 @@ fn tunable_row(ui: &mut Ui, t: Tunable<'_>) {
             )
         }
         TunableValue::Seed(value) => ui.add(DragValue::new(value)),
+        TunableValue::Flag(value) => ui.checkbox(value, ""),
         TunableValue::Choice(c) => choice(ui, t.name, c),
     };
     r.on_hover_text(t.doc).labelled_by(l.id);
