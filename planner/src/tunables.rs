@@ -81,6 +81,62 @@ fn count<'a>(
     }
 }
 
+/// The tunables the 2D and the 3D GA share (same names, documents and limits; the smallest
+/// population differs): population, generations, stagnation and the three rates.
+fn ga_common<'a>(
+    population: &'a mut usize,
+    min_population: usize,
+    generations: &'a mut usize,
+    stagnation: &'a mut usize,
+    [crossover, mutation, jump]: [&'a mut f64; 3],
+) -> [Tunable<'a>; 6] {
+    let unit = (0.0, 1.0);
+    [
+        count(
+            "GA",
+            "population",
+            "genomes per generation",
+            population,
+            (min_population, usize::MAX),
+        ),
+        count(
+            "GA",
+            "generations",
+            "most generations per phase",
+            generations,
+            (1, usize::MAX),
+        ),
+        count(
+            "GA",
+            "stagnation",
+            "generations without improvement before a phase stops",
+            stagnation,
+            (0, usize::MAX),
+        ),
+        real(
+            "GA",
+            "crossover_rate",
+            "probability a child is a crossover",
+            crossover,
+            unit,
+        ),
+        real(
+            "GA",
+            "mutation_rate",
+            "probability each gene mutates",
+            mutation,
+            unit,
+        ),
+        real(
+            "GA",
+            "jump_rate",
+            "probability a mutation jumps anywhere",
+            jump,
+            unit,
+        ),
+    ]
+}
+
 fn real<'a>(
     group: &'static str,
     name: &'static str,
@@ -225,49 +281,18 @@ impl PlanParams {
         ];
         tau_tunables(&mut self.tau, &mut t);
         let g = &mut self.ga;
-        t.extend([
-            count(
-                "GA",
-                "population",
-                "genomes per generation",
-                &mut g.population,
-                (MIN_POPULATION, usize::MAX),
-            ),
-            count(
-                "GA",
-                "generations",
-                "most generations per phase",
-                &mut g.generations,
-                (1, usize::MAX),
-            ),
-            count(
-                "GA",
-                "stagnation",
-                "generations without improvement before a phase stops",
-                &mut g.stagnation,
-                (0, usize::MAX),
-            ),
-            real(
-                "GA",
-                "crossover_rate",
-                "probability a child is a crossover",
+        t.extend(ga_common(
+            &mut g.population,
+            MIN_POPULATION,
+            &mut g.generations,
+            &mut g.stagnation,
+            [
                 &mut g.crossover_rate,
-                unit,
-            ),
-            real(
-                "GA",
-                "mutation_rate",
-                "probability each gene mutates",
                 &mut g.mutation_rate,
-                unit,
-            ),
-            real(
-                "GA",
-                "jump_rate",
-                "probability a mutation jumps anywhere",
                 &mut g.jump_rate,
-                unit,
-            ),
+            ],
+        ));
+        t.extend([
             real(
                 "GA",
                 "set_shift_share",
@@ -520,7 +545,6 @@ impl SpatialParams {
     /// Only the relative τ rule applies in 3D, so its numbers are listed without a choice.
     pub fn tunables(&mut self) -> Vec<Tunable<'_>> {
         let fingers = (*SPATIAL_FINGERS.start(), *SPATIAL_FINGERS.end());
-        let unit = (0.0, 1.0);
         let population = self.ga.population;
         let mut t = vec![
             count(
@@ -575,49 +599,18 @@ impl SpatialParams {
             tau_tunables(&mut self.tau, &mut t);
         }
         let g = &mut self.ga;
-        t.extend([
-            count(
-                "GA",
-                "population",
-                "genomes per generation",
-                &mut g.population,
-                (SPATIAL_MIN_POPULATION, usize::MAX),
-            ),
-            count(
-                "GA",
-                "generations",
-                "most generations per phase",
-                &mut g.generations,
-                (1, usize::MAX),
-            ),
-            count(
-                "GA",
-                "stagnation",
-                "generations without improvement before a phase stops",
-                &mut g.stagnation,
-                (0, usize::MAX),
-            ),
-            real(
-                "GA",
-                "crossover_rate",
-                "probability a child is a crossover",
+        t.extend(ga_common(
+            &mut g.population,
+            SPATIAL_MIN_POPULATION,
+            &mut g.generations,
+            &mut g.stagnation,
+            [
                 &mut g.crossover_rate,
-                unit,
-            ),
-            real(
-                "GA",
-                "mutation_rate",
-                "probability each gene mutates",
                 &mut g.mutation_rate,
-                unit,
-            ),
-            real(
-                "GA",
-                "jump_rate",
-                "probability a mutation jumps anywhere",
                 &mut g.jump_rate,
-                unit,
-            ),
+            ],
+        ));
+        t.extend([
             count(
                 "GA",
                 "tournament",

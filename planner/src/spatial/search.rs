@@ -109,7 +109,7 @@ pub fn for_each_set_until(
     let mut count = 0usize;
     loop {
         count += 1;
-        if count % CANCEL_POLL_SETS == 0 && stop() {
+        if count.is_multiple_of(CANCEL_POLL_SETS) && stop() {
             return true;
         }
         f(&set);
