@@ -31,7 +31,7 @@ pub struct SpatialGaRun<'p> {
 }
 
 /// Fewest new genomes worth starting threads for.
-const PARALLEL_MIN: usize = 4;
+const PARALLEL_MIN: usize = 2;
 
 /// Fewest hull facets for which scoring runs on several threads: a score costs a few depth
 /// LPs over every facet, and below this (the box's 6, the cylinder's 98 facets) waking threads

@@ -51,6 +51,45 @@ impl Hasher for KeyHasher {
 
 type Cache<V> = HashMap<u64, V, BuildHasherDefault<KeyHasher>>;
 
+/// Shards of a cache shared by the scoring threads.
+const CACHE_SHARDS: usize = 16;
+
+/// A cache split into [`CACHE_SHARDS`] mutex-guarded shards by key, so two scoring threads
+/// rarely wait on the same lock (every score looks up dozens of cached depths). Entries are
+/// finished computations, pure functions of their key: the order threads fill it in does not
+/// change what any lookup returns.
+#[derive(Debug)]
+struct SharedCache<V>([Mutex<Cache<V>>; CACHE_SHARDS]);
+
+impl<V> Default for SharedCache<V> {
+    fn default() -> Self {
+        Self(std::array::from_fn(|_| Mutex::default()))
+    }
+}
+
+impl<V: Copy> SharedCache<V> {
+    fn shard(&self, key: u64) -> MutexGuard<'_, Cache<V>> {
+        let i = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 60) as usize % CACHE_SHARDS;
+        // A poisoned shard still holds valid entries (each inserted whole).
+        self.0[i]
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+    fn get(&self, key: u64) -> Option<V> {
+        self.shard(key).get(&key).copied()
+    }
+    fn insert(&self, key: u64, v: V) {
+        self.shard(key).insert(key, v);
+    }
+    fn clear(&self) {
+        for m in &self.0 {
+            m.lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .clear();
+        }
+    }
+}
+
 /// Largest `pivots × facets` for which a problem keeps the facet heights of every pivot it
 /// meets (8 bytes each: 32 MB; N = 200 on a 1,543-facet sphere needs 2.5 MB). The triple LPs'
 /// offsets are then a maximum of three table entries instead of three dot products per facet.
@@ -76,14 +115,8 @@ pub struct SpatialProblem {
     heights: Vec<OnceLock<Box<[f64]>>>,
     /// The facet offsets `h_f`, contiguous.
     offsets: Vec<f64>,
-    pairs: Mutex<Cache<Deepest>>,
-    triples: Mutex<Cache<Triple>>,
-}
-
-/// The cache behind `m` (a poisoned lock still holds valid entries: each is a finished
-/// computation inserted whole).
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    pairs: SharedCache<Deepest>,
+    triples: SharedCache<Triple>,
 }
 
 impl SpatialProblem {
@@ -103,15 +136,15 @@ impl SpatialProblem {
             difference: OnceLock::new(),
             heights,
             offsets,
-            pairs: Mutex::default(),
-            triples: Mutex::default(),
+            pairs: SharedCache::default(),
+            triples: SharedCache::default(),
         }
     }
 
     /// Forgets every cached depth (benchmarks measure cold evaluations with it).
     pub fn clear_cache(&self) {
-        lock(&self.pairs).clear();
-        lock(&self.triples).clear();
+        self.pairs.clear();
+        self.triples.clear();
     }
 
     /// The object's hull.
@@ -171,12 +204,12 @@ impl SpatialProblem {
     pub fn pair(&self, i: usize, j: usize) -> Deepest {
         let (a, b) = (i.min(j), i.max(j));
         let key = a as u64 * self.n() + b as u64;
-        if let Some(d) = lock(&self.pairs).get(&key).copied() {
+        if let Some(d) = self.pairs.get(key) {
             return d;
         }
         let c = [self.pivots[a].position, self.pivots[b].position];
         let d = deepest(&self.polytope, self.radius, &c);
-        lock(&self.pairs).insert(key, d);
+        self.pairs.insert(key, d);
         d
     }
 
@@ -184,7 +217,7 @@ impl SpatialProblem {
         let mut s = t;
         s.sort_unstable();
         let key = (s[0] as u64 * self.n() + s[1] as u64) * self.n() + s[2] as u64;
-        let cached = lock(&self.triples).get(&key).copied();
+        let cached = self.triples.get(key);
         if let Some(e) = cached.filter(|e| e.exact.is_some() || !exact) {
             return e;
         }
@@ -203,7 +236,7 @@ impl SpatialProblem {
         if exact && entry.exact.is_none() {
             entry.exact = Some(deepest(&self.polytope, self.radius, &c));
         }
-        lock(&self.triples).insert(key, entry);
+        self.triples.insert(key, entry);
         entry
     }
 
