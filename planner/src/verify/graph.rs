@@ -352,54 +352,42 @@ fn classify_attempt(
     m: usize,
     stats: &mut SearchStats,
 ) -> Result<Decision, VerifyError> {
-    stats.attempts += 1;
-    let rho = v.rho();
-    let delta = delta_for(rho, m);
-    let tol = v.params.arc_tolerance * rho;
-    let sigma = v.params.simplify_tolerance * rho;
-    let r = v.radius;
-    let q_up = v
-        .offsets
-        .get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
-    let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
-    let upper = up.search(setup.start, &setup.grid, None)?;
-    stats.slices_built += up.built;
-    match upper {
-        Outcome::Exhausted { cells } => {
-            stats.upper_cells += cells;
-            return Ok(Decision::Caged);
+    Ok(match searches(v, setup, start, m, None, stats)? {
+        Searched::Caged => Decision::Caged,
+        Searched::Lower { low, lower, .. } => {
+            stats.slices_built += low.built;
+            match lower {
+                Outcome::Reached { .. } => Decision::Escapes,
+                Outcome::Exhausted { .. } | Outcome::NoStart => Decision::Undecided,
+            }
         }
-        Outcome::Reached { ref nodes, .. } => stats.upper_cells += nodes.len(),
-        Outcome::NoStart => {}
-    }
-    let q_lo = v
-        .offsets
-        .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
-    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
-    let (lower, _) = lower_search(v, &mut low, setup, start, delta, None)?;
-    stats.slices_built += low.built;
-    Ok(match lower {
-        Outcome::Reached { nodes, .. } => {
-            stats.lower_cells += nodes.len();
-            Decision::Escapes
-        }
-        Outcome::Exhausted { cells } => {
-            stats.lower_cells += cells;
-            Decision::Undecided
-        }
-        Outcome::NoStart => Decision::Undecided,
     })
 }
 
-/// One attempt at `M` slices: the upper search, then (if needed) the lower one and the path.
-fn attempt(
+/// What one attempt's searches found: caged by the upper graph, or the lower graph's outcome.
+enum Searched {
+    /// The upper graph certified the cage.
+    Caged,
+    /// The upper graph reached outside (or had no start); the lower graph's search.
+    Lower {
+        low: Graph,
+        lower: Outcome,
+        nudged: Option<Pose>,
+        upper_cells: usize,
+    },
+}
+
+/// The searches of one attempt at `M` slices, shared by [`attempt`] and [`classify_attempt`]:
+/// the upper graph, then (if it reached outside) the lower one, with their statistics (the
+/// caller adds the lower graph's slices once it is done with it: a path builds more).
+fn searches(
     v: &mut Verifier<'_>,
     setup: &Setup,
     start: Pose,
     m: usize,
     cancel: Option<&AtomicBool>,
     stats: &mut SearchStats,
-) -> Result<Verdict, VerifyError> {
+) -> Result<Searched, VerifyError> {
     stats.attempts += 1;
     let rho = v.rho();
     let delta = delta_for(rho, m);
@@ -415,7 +403,7 @@ fn attempt(
     let upper_cells = match upper {
         Outcome::Exhausted { cells } => {
             stats.upper_cells += cells;
-            return Ok(Verdict::Caged);
+            return Ok(Searched::Caged);
         }
         Outcome::Reached { ref nodes, .. } => nodes.len(),
         Outcome::NoStart => 0,
@@ -426,9 +414,43 @@ fn attempt(
         .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
     let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
     let (lower, nudged) = lower_search(v, &mut low, setup, start, delta, cancel)?;
+    match &lower {
+        Outcome::Reached { nodes, .. } => stats.lower_cells += nodes.len(),
+        Outcome::Exhausted { cells } => stats.lower_cells += cells,
+        Outcome::NoStart => {}
+    }
+    Ok(Searched::Lower {
+        low,
+        lower,
+        nudged,
+        upper_cells,
+    })
+}
+
+/// One attempt at `M` slices: the upper search, then (if needed) the lower one and the path.
+fn attempt(
+    v: &mut Verifier<'_>,
+    setup: &Setup,
+    start: Pose,
+    m: usize,
+    cancel: Option<&AtomicBool>,
+    stats: &mut SearchStats,
+) -> Result<Verdict, VerifyError> {
+    let rho = v.rho();
+    let delta = delta_for(rho, m);
+    let tol = v.params.arc_tolerance * rho;
+    let r = v.radius;
+    let Searched::Lower {
+        mut low,
+        lower,
+        nudged,
+        upper_cells,
+    } = searches(v, setup, start, m, cancel, stats)?
+    else {
+        return Ok(Verdict::Caged);
+    };
     let verdict = match lower {
         Outcome::Reached { nodes, goal } => {
-            stats.lower_cells += nodes.len();
             let path = match nudged {
                 None => path::escape_path(&mut low, &nodes, goal, start, setup, cancel)?,
                 Some(p) => {
@@ -448,14 +470,11 @@ fn attempt(
             path::check_path(v.object, &setup_fingers(v, setup), r, &path, step, rho)?;
             Verdict::Escapes { path }
         }
-        Outcome::Exhausted { cells } => {
-            stats.lower_cells += cells;
-            Verdict::Undecided {
-                slices: m,
-                upper_cells,
-                lower_cells: cells,
-            }
-        }
+        Outcome::Exhausted { cells } => Verdict::Undecided {
+            slices: m,
+            upper_cells,
+            lower_cells: cells,
+        },
         Outcome::NoStart => Verdict::Undecided {
             slices: m,
             upper_cells,
