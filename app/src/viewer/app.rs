@@ -428,14 +428,7 @@ impl ViewerApp {
                     if let Some((_, job)) = self.job.take() {
                         job.cancel();
                     }
-                    self.status = Some(Status {
-                        text: format!("opened {}", source.label()),
-                        error: false,
-                    });
-                    self.settings.shape = source.clone();
-                    if let ShapeSource::File(p) = &source {
-                        self.settings.last_folder = p.parent().map(PathBuf::from);
-                    }
+                    self.note_opened(&source);
                     let camera = self.space.as_ref().map(|s| s.view.camera);
                     let mut space = Space::new(source, solid);
                     if let Some(c) = camera {
@@ -470,20 +463,25 @@ impl ViewerApp {
         }
     }
 
+    /// The status line, the remembered shape and its folder, for a 2D or 3D target just opened.
+    fn note_opened(&mut self, source: &ShapeSource) {
+        self.status = Some(Status {
+            text: format!("opened {}", source.label()),
+            error: false,
+        });
+        self.settings.shape = source.clone();
+        if let ShapeSource::File(p) = source {
+            self.settings.last_folder = p.parent().map(PathBuf::from);
+        }
+    }
+
     fn set_shape(
         &mut self,
         source: ShapeSource,
         shape: caging_planner::input::Shape,
         ctx: Option<&egui::Context>,
     ) {
-        self.status = Some(Status {
-            text: format!("opened {}", source.label()),
-            error: false,
-        });
-        self.settings.shape = source.clone();
-        if let ShapeSource::File(p) = &source {
-            self.settings.last_folder = p.parent().map(PathBuf::from);
-        }
+        self.note_opened(&source);
         if let Some((_, job)) = self.job3d.take() {
             job.cancel();
         }
