@@ -58,3 +58,16 @@ impl Drop for TempDir {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// Waits (up to two minutes) until the thread of the plan Esc cancelled has returned: the
+/// planner itself stopped, not only the viewer's interest in its result.
+pub(crate) fn wait_for_cancelled_plan(app: &caging_app::viewer::ViewerApp) {
+    let start = std::time::Instant::now();
+    while app.cancelled_plan_stopped() != Some(true) {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the cancelled GA kept running"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}

@@ -253,14 +253,7 @@ fn a_ga_replan_runs_in_the_background_and_can_be_cancelled() {
         "the previous plan stays"
     );
     // Esc stopped the planner itself: the endless search's thread returns.
-    let start = std::time::Instant::now();
-    while h.state().cancelled_plan_stopped() != Some(true) {
-        assert!(
-            start.elapsed().as_secs() < 120,
-            "the cancelled GA kept running"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    crate::wait_for_cancelled_plan(h.state());
     // Re-plan with the default GA and wait: the GA's generations arrive.
     h.state_mut().settings.params.ga = Default::default();
     h.key_press(egui::Key::R);

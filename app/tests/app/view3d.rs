@@ -410,14 +410,7 @@ fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
         before,
         "the previous plan stays"
     );
-    let start = std::time::Instant::now();
-    while h.state().cancelled_plan_stopped() != Some(true) {
-        assert!(
-            start.elapsed().as_secs() < 120,
-            "the cancelled GA kept running"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    crate::wait_for_cancelled_plan(h.state());
 }
 
 /// A 3D target's exports: the plan JSON (`caging.plan3d/1`, the margin shown) and the 3D
