@@ -259,8 +259,7 @@ impl<'p> SpatialGaRun<'p> {
         for _ in 0..self.params.local_search {
             let mut improved = false;
             for k in 0..self.n {
-                // The moves of finger `k`, scored together (in parallel) and then tried in
-                // order: the first improvement wins, as if scored one by one.
+                // The moves of finger `k`, tried in order: the first improvement wins.
                 let moves: Vec<Vec<usize>> = self.near[g[k]]
                     .iter()
                     .filter(|q| !g.contains(q))
@@ -271,7 +270,11 @@ impl<'p> SpatialGaRun<'p> {
                         c
                     })
                     .collect();
-                self.score_all(&moves);
+                // Scoring them all ahead is speculative (the moves after the first improvement
+                // are not needed): worth it only when threads share the work.
+                if self.threads > 1 {
+                    self.score_all(&moves);
+                }
                 for c in moves {
                     let sc = self.score(&c);
                     if self.above(&sc, &s) {

@@ -370,7 +370,7 @@ enum Searched {
     Caged,
     /// The upper graph reached outside (or had no start); the lower graph's search.
     Lower {
-        low: Graph,
+        low: Box<Graph>,
         lower: Outcome,
         nudged: Option<Pose>,
         upper_cells: usize,
@@ -420,7 +420,7 @@ fn searches(
         Outcome::NoStart => {}
     }
     Ok(Searched::Lower {
-        low,
+        low: Box::new(low),
         lower,
         nudged,
         upper_cells,
