@@ -5,12 +5,15 @@
 //!   (budget ≤ 50 µs);
 //! - `spatial/plan_200_box`, `…_cylinder`, `…_duck`, `…_sphere_smooth`: `plan_spatial` at
 //!   N = 200 pivots, n = 4 … 6, the GA (budget ≤ 1 s); duck (1,071 hull facets) and sphere
-//!   (1,543) are the largest hulls of the assets.
+//!   (1,543) are the largest hulls of the assets;
+//! - `spatial/triple_lp_sphere_smooth`: the core depth LP of 1,000 seeded pivot triples of the
+//!   sphere (1,543 facets), one thread, no caches: the GA's inner cost on large hulls.
 
+use caging_planner::spatial::depth::core;
 use caging_planner::spatial::etplanning::{plan_spatial, SpatialParams};
 use caging_planner::spatial::margin::SpatialProblem;
 use caging_planner::spatial::mesh::{load_solid, Solid};
-use caging_planner::spatial::pivots::pivot_at;
+use caging_planner::spatial::pivots::{pivot_at, sample_pivots};
 use caging_planner::spatial::polytope::Polytope;
 use caging_planner::spatial::Vec3;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -105,5 +108,45 @@ fn plan_200(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, certified_margin, plan_200);
+fn triple_lp(c: &mut Criterion) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/meshes/sphere_smooth.obj");
+    let solid = load_solid(&path).unwrap();
+    let params = SpatialParams::default();
+    let a = Polytope::of_solid(&solid).unwrap().polytope;
+    let pivots = sample_pivots(&a, params.finger_radius, &params.pivots, params.seed);
+    let mut rng = caging_planner::rng::Rng::new(11);
+    let triples: Vec<[Vec3; 3]> = (0..1000)
+        .map(|_| [0, 1, 2].map(|_| pivots[rng.below(pivots.len())].position))
+        .collect();
+    // The answers agree with microlp (the tests' oracle) on a sample.
+    for t in triples.iter().take(50) {
+        let (value, _) = core(&a, t);
+        let beta: Vec<f64> = a
+            .facets()
+            .iter()
+            .map(|f| {
+                f.offset
+                    - t.iter()
+                        .map(|p| f.normal.dot(p))
+                        .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let (_, want) = a.lp().solve_with_microlp(&beta).unwrap();
+        assert!(
+            (value - want).abs() < 1e-7 * a.diameter(),
+            "{value} vs {want}"
+        );
+    }
+    c.bench_function("spatial/triple_lp_sphere_smooth", |b| {
+        b.iter(|| {
+            triples
+                .iter()
+                .map(|t| core(black_box(&a), t).0)
+                .fold(f64::INFINITY, f64::min)
+        })
+    });
+}
+
+criterion_group!(benches, certified_margin, plan_200, triple_lp);
 criterion_main!(benches);

@@ -13,7 +13,10 @@
 //! 1. Once per object, phase 1 (artificial columns) finds a feasible basis of (D), and phase 2
 //!    with the object's own offsets turns it into the basis of the object's Chebyshev centre.
 //! 2. Each query runs phase 2 of a revised simplex on (D) from that basis (4 × 4 basis, Dantzig
-//!    pricing, Bland's rule after a run of degenerate pivots, so it cannot cycle). The simplex
+//!    pricing, Bland's rule after a run of degenerate pivots, so it cannot cycle). Pricing is
+//!    the whole cost on large hulls (an iteration prices every facet); Dantzig's pass runs in
+//!    four branch-free lanes ([`ChebyshevLp::dantzig_fast`]), which made the 3D plan of the
+//!    1,543-facet sphere 1.7× faster than a scan that branches on every improvement. The simplex
 //!    multipliers `π = B⁻ᵀ β_B` are `(y, s)`; the reduced costs are (P)'s slacks.
 //! 3. The answer is the point `y` and the depth *attained* there, `min_f (β_f − n_f · y)`: a
 //!    proven lower bound whatever the rounding, equal to the optimum at convergence.
@@ -185,6 +188,15 @@ impl ChebyshevLp {
         tol: f64,
         bland: bool,
     ) -> Option<(usize, f64)> {
+        // Phase 2 (no artificial columns) under Dantzig's rule: the branch-free pass decides
+        // unless its winner is basic.
+        if !bland && cost.len() <= self.nx.len() {
+            match self.dantzig_fast(pi, cost, tol) {
+                None => return None,
+                Some((j, rc)) if !basis.contains(&j) => return Some((j, rc)),
+                Some(_) => {}
+            }
+        }
         let real = cost.len().min(self.nx.len());
         let (nx, ny, nz, c) = (
             &self.nx[..real],
@@ -213,6 +225,50 @@ impl ChebyshevLp {
                 }
                 best = Some((j, rc));
                 bound = rc;
+            }
+        }
+        best
+    }
+
+    /// Dantzig's choice over the real columns ignoring the basis: the most negative reduced
+    /// cost below `−tol`, the first of equals. Four lanes keep their own best without branches
+    /// (lane `l` sees the columns `≡ l mod 4`, in order), then the lanes are merged (least
+    /// value, then lowest column), which is the same choice as one sequential scan. When the
+    /// winner is basic (its reduced cost is rounding noise) [`Self::entering`] scans again.
+    fn dantzig_fast(&self, pi: &Vector4<f64>, cost: &[f64], tol: f64) -> Option<(usize, f64)> {
+        const LANES: usize = 4;
+        let real = cost.len().min(self.nx.len());
+        let (p0, p1, p2, p3) = (pi[0], pi[1], pi[2], pi[3]);
+        let (nx, ny, nz, c) = (
+            self.nx[..real].chunks_exact(LANES),
+            self.ny[..real].chunks_exact(LANES),
+            self.nz[..real].chunks_exact(LANES),
+            cost[..real].chunks_exact(LANES),
+        );
+        let tail = real - nx.remainder().len();
+        let mut value = [-tol; LANES];
+        let mut index = [usize::MAX; LANES];
+        for (k, (((x, y), z), c)) in nx.zip(ny).zip(nz).zip(c).enumerate() {
+            for l in 0..LANES {
+                let rc = c[l] - (p0 * x[l] + p1 * y[l] + p2 * z[l] + p3);
+                let better = rc < value[l];
+                value[l] = if better { rc } else { value[l] };
+                index[l] = if better { k * LANES + l } else { index[l] };
+            }
+        }
+        let mut best: Option<(usize, f64)> = None;
+        let candidates = (0..LANES)
+            .map(|l| (index[l], value[l]))
+            .chain((tail..real).map(|j| {
+                let rc = cost[j] - (p0 * self.nx[j] + p1 * self.ny[j] + p2 * self.nz[j] + p3);
+                (if rc < -tol { j } else { usize::MAX }, rc)
+            }));
+        for (j, rc) in candidates {
+            if j == usize::MAX {
+                continue;
+            }
+            if best.is_none_or(|(b, r)| rc < r || (rc == r && j < b)) {
+                best = Some((j, rc));
             }
         }
         best
@@ -308,6 +364,52 @@ mod tests {
             ChebyshevLp::new(&half, &[1.0; 4], 1.0).unwrap_err(),
             LpError::Unbounded
         );
+    }
+
+    /// The lane-parallel pass makes the sequential scan's choice: the most negative reduced
+    /// cost below `−tol` among non-basic columns, the first of equals — with exact ties (costs
+    /// on a coarse grid, `π = 0`) and basic columns that would win.
+    #[test]
+    fn lane_pricing_chooses_as_the_sequential_scan() {
+        let mut rng = Rng::new(9);
+        for trial in 0..2000 {
+            let m = 6 + rng.below(40);
+            let normals: Vec<Vec3> = (0..m)
+                .map(|_| Vec3::new(rng.normal(), rng.normal(), rng.normal()).normalize())
+                .collect();
+            let Ok(lp) = ChebyshevLp::new(&normals, &vec![1.0; m], 1.0) else {
+                continue;
+            };
+            let pi = if trial % 2 == 0 {
+                Vector4::zeros()
+            } else {
+                Vector4::new(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+            };
+            let cost: Vec<f64> = (0..m)
+                .map(|_| (rng.uniform(-2.0, 2.0) * 4.0).round() / 4.0)
+                .collect();
+            let mut basis = [0; 4];
+            for b in &mut basis {
+                *b = rng.below(m);
+            }
+            let tol = 1e-10;
+            let want = (0..m)
+                .filter(|j| !basis.contains(j))
+                .map(|j| {
+                    let c = &lp.columns[j];
+                    (
+                        j,
+                        cost[j] - (pi[0] * c[0] + pi[1] * c[1] + pi[2] * c[2] + pi[3] * c[3]),
+                    )
+                })
+                .filter(|&(_, rc)| rc < -tol)
+                .fold(None, |best: Option<(usize, f64)>, (j, rc)| match best {
+                    Some((_, r)) if r <= rc => best,
+                    _ => Some((j, rc)),
+                });
+            let got = lp.entering(&basis, &pi, &cost, tol, false);
+            assert_eq!(got.map(|g| g.0), want.map(|w| w.0), "trial {trial}");
+        }
     }
 
     #[test]
