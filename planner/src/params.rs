@@ -245,10 +245,15 @@ impl PlanParams {
                 c.on_object_rel
             )));
         }
-        if c.max_combinations == 0 || c.max_verifications == 0 || c.max_plan_verifications == 0 {
+        if c.max_combinations == 0
+            || c.max_verifications == 0
+            || c.max_plan_verifications == 0
+            || c.max_research_slices == 0
+            || c.max_plan_slices == 0
+        {
             p.push(ParamProblem::Concave(
-                "max combinations, max verifications and max plan verifications must be at \
-                 least 1"
+                "max combinations, max verifications, max plan verifications, max research \
+                 slices and max plan slices must be at least 1"
                     .into(),
             ));
         }

@@ -208,6 +208,7 @@ pub fn plan_with_recorder(
     let mut researches: Vec<(usize, Research)> = Vec::new();
     let mut research_ms = 0.0;
     let mut plan_verifications = 0usize;
+    let mut plan_slices = 0usize;
     let (mut attempts, selection) = {
         let mut gate = |c: &MinScatter| -> Result<(), String> {
             let t = Instant::now();
@@ -235,9 +236,14 @@ pub fn plan_with_recorder(
                     .concave
                     .max_plan_verifications
                     .saturating_sub(plan_verifications),
+                slice_budget: params
+                    .concave
+                    .max_research_slices
+                    .min(params.concave.max_plan_slices.saturating_sub(plan_slices)),
             };
             let r = research(&mut rctx, &hull, &params.concave);
             plan_verifications += r.verifications;
+            plan_slices += r.slices_built;
             let verdict = if r.certified {
                 Ok(())
             } else {

@@ -456,6 +456,20 @@ fn concave_tunables<'a>(c: &'a mut ConcaveParams, t: &mut Vec<Tunable<'a>>) {
             &mut c.max_plan_verifications,
             (1, usize::MAX),
         ),
+        count(
+            "concave",
+            "max_research_slices",
+            "most verifier slices per hull plan's re-search",
+            &mut c.max_research_slices,
+            (1, usize::MAX),
+        ),
+        count(
+            "concave",
+            "max_plan_slices",
+            "most verifier slices per plan (all hull plans and refinements)",
+            &mut c.max_plan_slices,
+            (1, usize::MAX),
+        ),
         real(
             "concave",
             "on_object_rel",

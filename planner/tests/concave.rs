@@ -432,6 +432,38 @@ fn the_plan_verifier_cap_is_reported_when_it_binds() {
     assert!(plan(&shape, &params).is_err());
 }
 
+/// The slice caps bind exactly, inside a verifier call too: the C needs about 2,800 slices to be
+/// certified; with 50 per re-search and 80 per plan no re-search builds more than its share,
+/// the plan's total stays within 80, the C is not certified, and the note says why.
+#[test]
+fn the_slice_caps_bind_inside_a_call_and_are_reported() {
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let mut params = PlanParams::default();
+    params.concave.max_research_slices = 50;
+    params.concave.max_plan_slices = 80;
+    let r = plan(&shape, &params).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    assert!(!c.certified, "the C needs far more than 80 slices");
+    let spent: Vec<usize> = c.researches.iter().map(|(_, r)| r.slices_built).collect();
+    assert!(spent.iter().all(|&s| s <= 50), "{spent:?}");
+    assert!(spent.iter().sum::<usize>() <= 80, "{spent:?}");
+    assert!(c.researches.iter().any(|(_, r)| r.capped), "{spent:?}");
+    assert!(
+        r.attempts
+            .iter()
+            .filter_map(|a| a.note.as_deref())
+            .any(|n| n.contains("verifier cap reached after")),
+        "{:?}",
+        r.attempts.iter().map(|a| &a.note).collect::<Vec<_>>()
+    );
+    // With the defaults the same C is certified (the caps decide, nothing else).
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    assert!(r.concave.as_ref().unwrap().certified);
+    // Validation refuses zero caps.
+    params.concave.max_research_slices = 0;
+    assert!(plan(&shape, &params).is_err());
+}
+
 /// The path-free verdict the re-search uses decides the cage side exactly as the full verifier
 /// does (same upper graph), and its escapes are the verifier's escapes.
 #[test]

@@ -53,6 +53,19 @@ pub struct ConcaveParams {
     /// the N re-searched sets" and the search moves on (or falls back to the hull plan): the
     /// cap bounds the worst-case time, never what counts as certified.
     pub max_plan_verifications: usize,
+    /// Most verifier slices (the unit of the SE(2) verifier's work: one C-space slice built at
+    /// one rotation, about 0.2 ms each on a 2-core machine) one hull plan's re-search may
+    /// build (default 3,000). The verifier stops inside a call when it runs out (the set
+    /// counts as undecided); the note then says "verifier cap reached", as for the call caps.
+    /// Slices, not seconds: the cap is deterministic, so the same input gives the same plan on
+    /// any machine. The default keeps every certification of the concave assets and the
+    /// Shape Structure outlines (the DejaVu C needs 2,831 slices: it is caged only at fine
+    /// rotation steps); 400 would bound the worst plan near 0.1 s but loses the C.
+    pub max_research_slices: usize,
+    /// Most verifier slices per plan, over every hull plan re-searched and the refinements
+    /// (default 4,000): what is left after a re-search hit [`Self::max_research_slices`] goes
+    /// to the next attempt (more fingers), which is often certified in a few slices.
+    pub max_plan_slices: usize,
     /// A contact is on the object when it lies within this distance of the true outline,
     /// relative to the bounding-box diagonal (default 1e-9); traced outlines add the
     /// Douglas–Peucker ε (their hull edges follow the simplified outline).
@@ -76,6 +89,8 @@ impl Default for ConcaveParams {
             max_combinations: 20_000,
             max_verifications: 32,
             max_plan_verifications: 64,
+            max_research_slices: 3000,
+            max_plan_slices: 4000,
             on_object_rel: 1e-9,
             refine_undecided: 2,
             margins: true,

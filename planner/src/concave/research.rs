@@ -16,7 +16,7 @@ use super::ConcaveParams;
 use crate::boundary::{BoundaryCloud, NormalEstimate};
 use crate::kernel::{edge_normal, Vec2};
 use crate::margin::{closure, scatter, ScatterKind};
-use crate::verify::{Decision, Pose, Verifier};
+use crate::verify::{Decision, Pose, Verifier, VerifyError};
 
 /// A finger of the hull plan, as Algorithm 1 chose it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,6 +186,9 @@ pub struct Context<'a, 'v> {
     /// Verifier calls this re-search may still make (what is left of the plan's
     /// `max_plan_verifications`).
     pub budget: usize,
+    /// Verifier slices this re-search may still build (the smaller of `max_research_slices`
+    /// and what is left of the plan's `max_plan_slices`).
+    pub slice_budget: usize,
 }
 
 /// The candidates along `pocket` at arc-length `step` from its start (its end included), for
@@ -391,19 +394,30 @@ pub fn research(
         }
     };
     // First pass at `verify.slices`, least scatter first: the translational verdict (one slice,
-    // a necessary condition: an SE(2) cage is a translational one), then the SE(2) one. The cap
-    // is checked before each set (a set's two calls are never split).
+    // a necessary condition: an SE(2) cage is a translational one), then the SE(2) one. The call
+    // cap is checked before each set (a set's two calls are never split); the slice cap binds
+    // inside a call too (the verifier stops building slices when it runs out, the set counts
+    // as undecided and the search stops).
     for (i, trial) in trials.iter_mut().enumerate() {
-        if verifications >= cap {
+        if verifications >= cap || slices_built >= ctx.slice_budget {
             capped = true;
             break;
         }
         place(&mut positions, &trial.choice);
         verifications += 1;
-        let t = ctx.verifier.decide(&positions, start, true);
+        let left = ctx.slice_budget - slices_built;
+        let max = ctx.verifier.params().max_slices;
+        let t = ctx
+            .verifier
+            .decide_budgeted(&positions, start, true, max, left);
         if let Ok(d) = &t {
             slices_built += d.stats.slices_built;
             trial.slices_built += d.stats.slices_built;
+        }
+        if matches!(t, Err(VerifyError::SliceBudget)) {
+            (slices_built, capped) = (ctx.slice_budget, true);
+            trial.fate = Fate::Translates { undecided: true };
+            break;
         }
         match t.map(|d| d.decision) {
             Ok(Decision::Caged) => {}
@@ -427,7 +441,11 @@ pub fn research(
         verifications += 1;
         se2 += 1;
         let first = ctx.verifier.params().slices;
-        match ctx.verifier.decide_within(&positions, start, false, first) {
+        let left = ctx.slice_budget.saturating_sub(slices_built);
+        match ctx
+            .verifier
+            .decide_budgeted(&positions, start, false, first, left)
+        {
             Ok(d) => {
                 slices_built += d.stats.slices_built;
                 trial.slices_built += d.stats.slices_built;
@@ -446,13 +464,18 @@ pub fn research(
                     Decision::Collides => trial.fate = Fate::Collides,
                 }
             }
+            Err(VerifyError::SliceBudget) => {
+                (slices_built, capped) = (ctx.slice_budget, true);
+                trial.fate = Fate::Undecided { slices: 0 };
+                break;
+            }
             Err(_) => trial.fate = Fate::Undecided { slices: 0 },
         }
     }
     // Second pass: the least-scatter undecided sets, refined.
     if certified.is_none() {
         for i in undecided.into_iter().take(params.refine_undecided) {
-            if verifications >= ctx.budget {
+            if verifications >= ctx.budget || slices_built >= ctx.slice_budget {
                 capped = true;
                 break;
             }
@@ -461,7 +484,16 @@ pub fn research(
             verifications += 1;
             se2 += 1;
             trial.refined = true;
-            if let Ok(d) = ctx.verifier.decide(&positions, start, false) {
+            let left = ctx.slice_budget - slices_built;
+            let max = ctx.verifier.params().max_slices;
+            let d = ctx
+                .verifier
+                .decide_budgeted(&positions, start, false, max, left);
+            if matches!(d, Err(VerifyError::SliceBudget)) {
+                (slices_built, capped) = (ctx.slice_budget, true);
+                break;
+            }
+            if let Ok(d) = d {
                 slices_built += d.stats.slices_built;
                 trial.slices_built += d.stats.slices_built;
                 trial.fate = match d.decision {
@@ -525,8 +557,8 @@ pub fn research(
             } else if capped {
                 format!(
                     "verifier cap reached after {tried} of the {in_equilibrium} re-searched \
-                     sets in equilibrium ({verifications} verifier calls), none certified caged \
-                     on the true object"
+                     sets in equilibrium ({verifications} verifier calls, {slices_built} \
+                     slices), none certified caged on the true object"
                 )
             } else {
                 format!(

@@ -69,6 +69,8 @@ pub(crate) struct Graph {
     engine: Engine,
     /// Slices built so far.
     pub(crate) built: usize,
+    /// Most slices this graph may build ([`VerifyError::SliceBudget`] beyond).
+    allowance: usize,
 }
 
 impl Graph {
@@ -82,7 +84,14 @@ impl Graph {
             slices: vec![None; m],
             engine: Engine::new(),
             built: 0,
+            allowance: usize::MAX,
         }
+    }
+
+    /// The graph, allowed to build at most `allowance` slices.
+    fn with_allowance(mut self, allowance: usize) -> Self {
+        self.allowance = allowance;
+        self
     }
 
     /// `M`.
@@ -105,6 +114,9 @@ impl Graph {
         if self.slices[k].is_none() {
             if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Err(VerifyError::Cancelled);
+            }
+            if self.built >= self.allowance {
+                return Err(VerifyError::SliceBudget);
             }
             let theta = self.theta(k);
             let s = Slice::build(&mut self.engine, &self.q, &self.rel, theta, grid);
@@ -315,6 +327,7 @@ pub(crate) fn classify(
     start: Pose,
     one_slice: bool,
     max_slices: usize,
+    budget: usize,
 ) -> Result<Decided, VerifyError> {
     check_input(fingers, start)?;
     let rho = v.rho();
@@ -335,7 +348,8 @@ pub(crate) fn classify(
     let setup = Setup::new(v, fingers, start, delta_for(rho, m))?;
     loop {
         out.slices = m;
-        out.decision = classify_attempt(v, &setup, start, m, &mut out.stats)?;
+        let left = budget.saturating_sub(out.stats.slices_built);
+        out.decision = classify_attempt(v, &setup, start, m, left, &mut out.stats)?;
         let last = one_slice || m * 2 > max_slices;
         if last || out.decision != Decision::Undecided {
             return Ok(out);
@@ -350,9 +364,10 @@ fn classify_attempt(
     setup: &Setup,
     start: Pose,
     m: usize,
+    budget: usize,
     stats: &mut SearchStats,
 ) -> Result<Decision, VerifyError> {
-    Ok(match searches(v, setup, start, m, None, stats)? {
+    Ok(match searches(v, setup, start, m, None, budget, stats)? {
         Searched::Caged => Decision::Caged,
         Searched::Lower { low, lower, .. } => {
             stats.slices_built += low.built;
@@ -379,13 +394,15 @@ enum Searched {
 
 /// The searches of one attempt at `M` slices, shared by [`attempt`] and [`classify_attempt`]:
 /// the upper graph, then (if it reached outside) the lower one, with their statistics (the
-/// caller adds the lower graph's slices once it is done with it: a path builds more).
+/// caller adds the lower graph's slices once it is done with it: a path builds more). The two
+/// graphs build at most `budget` slices together ([`VerifyError::SliceBudget`] beyond).
 fn searches(
     v: &mut Verifier<'_>,
     setup: &Setup,
     start: Pose,
     m: usize,
     cancel: Option<&AtomicBool>,
+    budget: usize,
     stats: &mut SearchStats,
 ) -> Result<Searched, VerifyError> {
     stats.attempts += 1;
@@ -397,7 +414,8 @@ fn searches(
     let q_up = v
         .offsets
         .get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
-    let mut up = Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone());
+    let mut up =
+        Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone()).with_allowance(budget);
     let upper = up.search(setup.start, &setup.grid, cancel)?;
     stats.slices_built += up.built;
     let upper_cells = match upper {
@@ -412,7 +430,8 @@ fn searches(
     let q_lo = v
         .offsets
         .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
-    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone());
+    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone())
+        .with_allowance(budget.saturating_sub(up.built));
     let (lower, nudged) = lower_search(v, &mut low, setup, start, delta, cancel)?;
     match &lower {
         Outcome::Reached { nodes, .. } => stats.lower_cells += nodes.len(),
@@ -445,7 +464,7 @@ fn attempt(
         lower,
         nudged,
         upper_cells,
-    } = searches(v, setup, start, m, cancel, stats)?
+    } = searches(v, setup, start, m, cancel, usize::MAX, stats)?
     else {
         return Ok(Verdict::Caged);
     };

@@ -306,6 +306,9 @@ pub enum VerifyError {
     /// The cancellation flag was raised.
     #[error("verification cancelled")]
     Cancelled,
+    /// The call's slice budget ([`Verifier::decide_budgeted`]) ran out before a verdict.
+    #[error("slice budget exhausted before a verdict")]
+    SliceBudget,
     /// An escape path failed its parry check: a bug in the verifier, never returned as a path.
     #[error("internal error: escape path not free at pose {pose:?} (finger {finger})")]
     PathCheckFailed {
@@ -459,9 +462,23 @@ impl<'a> Verifier<'a> {
         translational: bool,
         max_slices: usize,
     ) -> Result<Decided, VerifyError> {
+        self.decide_budgeted(fingers, start, translational, max_slices, usize::MAX)
+    }
+
+    /// [`Verifier::decide_within`] building at most `budget` slices in all (refinements
+    /// included): beyond, [`VerifyError::SliceBudget`]. A budget bounds a call's work in a
+    /// unit that does not depend on the machine (the concave re-search's slice caps).
+    pub fn decide_budgeted(
+        &mut self,
+        fingers: &[Vec2],
+        start: Pose,
+        translational: bool,
+        max_slices: usize,
+        budget: usize,
+    ) -> Result<Decided, VerifyError> {
         let one_slice = translational || self.object.is_disc();
         let max = max_slices.min(self.params.max_slices);
-        graph::classify(self, fingers, start, one_slice, max)
+        graph::classify(self, fingers, start, one_slice, max, budget)
     }
 
     /// The translational verdict (see [`translational`]).
