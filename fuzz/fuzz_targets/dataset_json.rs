@@ -44,11 +44,17 @@ fuzz_target!(|data: &[u8]| {
         1 => SolverKind::Exhaustive,
         _ => SolverKind::Ga,
     };
-    let params = PlanParams {
+    // Bounded work per input, so the fuzzer runs many: the concave re-search builds at most 200
+    // verifier slices, and the offset margins (a bisection of whole verifications) run for
+    // one input in eight (input length ≡ 0 mod 8).
+    let mut params = PlanParams {
         pivots: 12 + usize::from(head[0] % 20),
         solver,
         finger_radius: f64::from(head[0] >> 5) * 0.01,
         ..PlanParams::default()
     };
+    params.concave.max_research_slices = 200;
+    params.concave.max_plan_slices = 200;
+    params.concave.margins = data.len() % 8 == 0;
     let _ = plan(&shape, &params);
 });

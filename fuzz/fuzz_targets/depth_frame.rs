@@ -30,10 +30,15 @@ fuzz_target!(|data: &[u8]| {
         }
     };
     if let Ok(target) = target_shape(&frame, &DepthParams::default()) {
-        let params = PlanParams {
+        // Bounded work per input (as in `dataset_json`): 200 verifier slices, offset margins
+        // for one input in eight.
+        let mut params = PlanParams {
             pivots: 24,
             ..PlanParams::default()
         };
+        params.concave.max_research_slices = 200;
+        params.concave.max_plan_slices = 200;
+        params.concave.margins = data.len() % 8 == 0;
         let _ = plan(&target.shape, &params);
     }
 });
