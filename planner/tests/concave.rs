@@ -402,6 +402,21 @@ fn the_research_trace_accounts_for_every_combination_and_call() {
     }
 }
 
+/// Some attempt's note of `r` says a verifier cap bound.
+fn assert_cap_noted(r: &caging_planner::plan::PlanReport) {
+    let notes: Vec<_> = r
+        .attempts
+        .iter()
+        .filter_map(|a| a.note.as_deref())
+        .collect();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("verifier cap reached after")),
+        "{notes:?}"
+    );
+}
+
 /// The verifier cap per plan binds honestly: with room for one call, the re-search stops after
 /// one candidate (its translational and SE(2) calls are never split), says so, and the C (whose
 /// sets need refinement) is not certified.
@@ -419,14 +434,7 @@ fn the_plan_verifier_cap_is_reported_when_it_binds() {
         "the C's first set is undecided at M = 360 and the cap leaves no refinement"
     );
     assert!(c.researches.iter().any(|(_, r)| r.capped));
-    assert!(
-        r.attempts
-            .iter()
-            .filter_map(|a| a.note.as_deref())
-            .any(|n| n.contains("verifier cap reached after")),
-        "{:?}",
-        r.attempts.iter().map(|a| &a.note).collect::<Vec<_>>()
-    );
+    assert_cap_noted(&r);
     // Validation refuses a zero cap.
     params.concave.max_plan_verifications = 0;
     assert!(plan(&shape, &params).is_err());
@@ -448,14 +456,7 @@ fn the_slice_caps_bind_inside_a_call_and_are_reported() {
     assert!(spent.iter().all(|&s| s <= 50), "{spent:?}");
     assert!(spent.iter().sum::<usize>() <= 80, "{spent:?}");
     assert!(c.researches.iter().any(|(_, r)| r.capped), "{spent:?}");
-    assert!(
-        r.attempts
-            .iter()
-            .filter_map(|a| a.note.as_deref())
-            .any(|n| n.contains("verifier cap reached after")),
-        "{:?}",
-        r.attempts.iter().map(|a| &a.note).collect::<Vec<_>>()
-    );
+    assert_cap_noted(&r);
     // With the defaults the same C is certified (the caps decide, nothing else).
     let r = plan(&shape, &PlanParams::default()).unwrap();
     assert!(r.concave.as_ref().unwrap().certified);
