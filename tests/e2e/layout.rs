@@ -181,6 +181,18 @@ pub(crate) fn check_plan(rec: &Recording, json: &Value, shape: &str, finger_radi
         rec.only("plan/summary").texts("TextDocument:media_type"),
         vec!["text/markdown".to_string()]
     );
+    // The log's plan line names the same margin (for a concave target the hull plan's `b`,
+    // not the margin of the re-searched fingers drawn).
+    let log: Vec<String> = rec
+        .rows_of("pipeline/log")
+        .iter()
+        .flat_map(|r| r.texts("TextLog:text"))
+        .filter(|t| t.starts_with("plan: "))
+        .collect();
+    assert!(
+        log.len() == 1 && log[0].contains(&format!("margin b = {margin}")),
+        "{shape}: the log's plan line names margin {margin}: {log:?}"
+    );
 }
 
 fn check_log_and_blueprint(rec: &Recording, shape: &str) {

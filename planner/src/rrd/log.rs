@@ -389,7 +389,8 @@ impl Logger {
         );
     }
 
-    pub(crate) fn plan(&mut self, g: &PlanGeometry, summary: &str) {
+    /// The plan's drawing `g`, its margin `margin` (the plan's `b`) and summary.
+    pub(crate) fn plan(&mut self, g: &PlanGeometry, margin: f64, summary: &str) {
         let when = When::Stage(Stage::Plan);
         let n = g.fingers.len();
         for (k, region) in g.cc.iter().enumerate() {
@@ -438,7 +439,7 @@ impl Logger {
             TextLogLevel::INFO,
             format!(
                 "plan: {n} fingers, margin b = {} {}, scatter {:.6}",
-                fmt_opt(g.evaluation.margin),
+                fmt_opt(Some(margin).filter(|m| m.is_finite())),
                 self.units,
                 g.evaluation.scatter
             ),
