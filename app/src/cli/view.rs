@@ -64,8 +64,16 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> CliResult {
         return Ok(EXIT_OK);
     };
     // Validate the shape and the parameters first so bad input exits 2 like the other
-    // subcommands, before any file is written.
-    let shape = load_shape_arg(&args.shape)?;
+    // subcommands, before any file is written. A depth frame (`.pcd`, 16-bit PNG) is read and
+    // segmented as `caging plan FRAME` does; the viewer then plans its default target.
+    let as_path = std::path::Path::new(&args.shape);
+    let shape = if crate::viewer::depth::is_depth_file(as_path) {
+        let flags = super::depth::DepthFlags::default();
+        let frame = super::depth::read_frame(as_path, &flags)?;
+        super::depth::target(&frame, &flags)?.shape
+    } else {
+        load_shape_arg(&args.shape)?
+    };
     params
         .validate(&shape)
         .map_err(|e| plan_error(&args.shape, &e))?;

@@ -263,3 +263,51 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     assert!(out.stderr.contains("flat.obj"), "{}", out.stderr);
     assert!(!bad.exists());
 }
+
+/// `caging view FRAME.pcd --screenshot` renders the viewer on a depth frame (the README's
+/// picture): exit 0, the "Depth frame" window shows the camera's RGB (a photograph: thousands of
+/// distinct colours where the UI has a few dozen); a truncated frame exits 2 naming the file and
+/// writes nothing.
+#[test]
+fn view_depth_frame_screenshot_shows_the_frame() {
+    let dir = TempDir::new("view-depth");
+    let gl = [("WGPU_BACKEND", "gl")];
+    let frame = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/kinect/frame_20121214T142255.814212.pcd"
+    );
+    let png = dir.join("depth.png");
+    let out = run_process(&["view", frame, "--screenshot", png.to_str().unwrap()], &gl);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let img = image::open(&png).expect("a PNG").to_rgba8();
+    let (w, h) = (img.width(), img.height());
+    // The depth window's image, below its title (top left of the window).
+    let mut colours = std::collections::BTreeSet::new();
+    for y in h * 12 / 100..h * 44 / 100 {
+        for x in w * 3 / 100..w * 30 / 100 {
+            colours.insert(img.get_pixel(x, y).0);
+        }
+    }
+    assert!(
+        colours.len() > 2000,
+        "the RGB photograph: {} colours",
+        colours.len()
+    );
+    // A truncated frame: exit 2, the file named, no PNG.
+    let bytes = std::fs::read(frame).unwrap();
+    let cut = dir.join("cut.pcd");
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    let bad = dir.join("bad.png");
+    let out = run_process(
+        &[
+            "view",
+            cut.to_str().unwrap(),
+            "--screenshot",
+            bad.to_str().unwrap(),
+        ],
+        &gl,
+    );
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("cut.pcd"), "{}", out.stderr);
+    assert!(!bad.exists());
+}
