@@ -157,8 +157,17 @@ pub fn footprint(
         return Err(no_object(format!("the target has {} points", uv.len())));
     }
     let r = params.resolution_m;
-    let closing =
-        (0.5 * quantile(&mut spacing, 0.9) / r).ceil() as usize + params.extra_closing_cells;
+    let gap = quantile(&mut spacing, 0.9);
+    // In f64 first: a spacing of astronomical points must fail the limit, not wrap a cast.
+    let needed = (0.5 * gap / r).ceil() + params.extra_closing_cells as f64;
+    if !(needed <= params.max_closing_cells as f64) {
+        return Err(no_object(format!(
+            "the target's points are {gap:.3} m apart (90th percentile): joining them needs a \
+             closing of {needed} cells, above {} (footprint.max_closing_cells)",
+            params.max_closing_cells
+        )));
+    }
+    let closing = needed as usize;
     let raster = rasterise(&uv, r, closing, params.max_cells).ok_or_else(|| {
         no_object(format!(
             "the footprint exceeds {} cells a side",
@@ -267,6 +276,45 @@ mod tests {
             e.starts_with("far.pcd: no object: the footprint exceeds 4096 cells"),
             "{e}"
         );
+    }
+
+    /// Points 100 m from the camera are about 0.17 m apart: joining them would need a closing
+    /// of dozens of cells over the whole raster; the footprint is refused, naming the spacing.
+    #[test]
+    fn points_too_sparse_to_join_are_refused() {
+        let pts = [0.0, 0.17, 0.34, 0.51]
+            .map(|x| Some(Vec3::new(x, 0.0, 100.0)))
+            .to_vec();
+        let f = DepthFrame::new(std::path::Path::new("far.pcd"), 2, 2, pts, None, None).unwrap();
+        let plane = Plane {
+            normal: [0.0, 0.0, -1.0],
+            offset: 101.0,
+        };
+        let mask = Mask {
+            width: 2,
+            height: 2,
+            pixels: vec![true; 4],
+        };
+        let e = footprint(
+            &f,
+            &plane,
+            &mask,
+            1.7e-3,
+            "far",
+            &FootprintParams::default(),
+        );
+        let e = e.unwrap_err().to_string();
+        assert!(
+            e.starts_with("far.pcd: no object: the target's points are 0.170 m apart"),
+            "{e}"
+        );
+        assert!(e.contains("footprint.max_closing_cells"), "{e}");
+        // Allowed a large enough closing, the same points give a footprint.
+        let wide = FootprintParams {
+            max_closing_cells: 64,
+            ..FootprintParams::default()
+        };
+        assert!(footprint(&f, &plane, &mask, 1.7e-3, "far", &wide).is_ok());
     }
 
     /// An overhead camera 1 m above the floor (`n = (0, 0, −1)`): the table frame is the

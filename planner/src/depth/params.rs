@@ -135,6 +135,11 @@ pub struct FootprintParams {
     pub simplify_cells: f64,
     /// Largest raster side, cells (default 4096: an 8 m object at 2 mm; bounds memory).
     pub max_cells: usize,
+    /// Largest closing radius, cells (default 32: 64 mm at 2 mm cells; a Kinect's pixels are
+    /// about 14 mm apart at its 8 m range, 5 cells). Points farther apart than that cannot be
+    /// joined into one footprint: an error naming their spacing, instead of a closing whose
+    /// cost grows with the square of the radius over the whole raster.
+    pub max_closing_cells: usize,
 }
 
 impl Default for FootprintParams {
@@ -145,6 +150,7 @@ impl Default for FootprintParams {
             max_spacing_stretch: 10.0,
             simplify_cells: 1.0,
             max_cells: 4096,
+            max_closing_cells: 32,
         }
     }
 }
@@ -330,6 +336,13 @@ impl FootprintParams {
             v,
             (8.0..=65536.0).contains(&v),
             "8..=65536",
+        );
+        let v = self.max_closing_cells as f64;
+        c.check(
+            "footprint.max_closing_cells",
+            v,
+            (1.0..=1024.0).contains(&v),
+            "1..=1024",
         );
     }
 }
