@@ -160,7 +160,7 @@ pub fn footprint(
     let gap = quantile(&mut spacing, 0.9);
     // In f64 first: a spacing of astronomical points must fail the limit, not wrap a cast.
     let needed = (0.5 * gap / r).ceil() + params.extra_closing_cells as f64;
-    if !(needed <= params.max_closing_cells as f64) {
+    if needed.is_nan() || needed > params.max_closing_cells as f64 {
         return Err(no_object(format!(
             "the target's points are {gap:.3} m apart (90th percentile): joining them needs a \
              closing of {needed} cells, above {} (footprint.max_closing_cells)",
