@@ -379,7 +379,8 @@ fn the_research_trace_accounts_for_every_combination_and_call() {
                     // A collision is found by the translational call (at contact it is).
                     Fate::Collides => 1,
                     Fate::Escapes { .. } | Fate::Undecided { .. } | Fate::Chosen { .. } => 2,
-                } + usize::from(t.refined);
+                } + t.refinement_calls;
+                assert_eq!(t.refined, t.refinement_calls > 0, "{name} {n}");
             }
             assert_eq!(calls, res.verifications, "{name} {n}: verifier calls");
             let chosen: Vec<_> = res

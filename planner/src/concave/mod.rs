@@ -59,8 +59,8 @@ pub struct ConcaveParams {
     /// counts as undecided); the note then says "verifier cap reached", as for the call caps.
     /// Slices, not seconds: the cap is deterministic, so the same input gives the same plan on
     /// any machine. The default keeps every certification of the concave assets and the
-    /// Shape Structure outlines (the DejaVu C needs 2,831 slices: it is caged only at fine
-    /// rotation steps); 400 would bound the worst plan near 0.1 s but loses the C.
+    /// Shape Structure outlines (ray-4 needs 2,208 slices, the DejaVu C 1,355: caged only at
+    /// fine rotation steps); 400 would bound the worst plan near 0.2 s but loses the C.
     pub max_research_slices: usize,
     /// Most verifier slices per plan, over every hull plan re-searched and the refinements
     /// (default 4,000): what is left after a re-search hit [`Self::max_research_slices`] goes
@@ -70,10 +70,13 @@ pub struct ConcaveParams {
     /// relative to the bounding-box diagonal (default 1e-9); traced outlines add the
     /// Douglas–Peucker ε (their hull edges follow the simplified outline).
     pub on_object_rel: f64,
-    /// How many sets left undecided at `verify.slices` are verified again with refinement
-    /// (doubling `M` up to `verify.max_slices`), least scatter first, when no set was certified
-    /// at `verify.slices` (default 2). The first pass never refines, which bounds each call's
-    /// cost; the offset margins never refine.
+    /// How many sets left undecided at `verify.slices` are verified again with refinement,
+    /// when no set was certified at `verify.slices` (default 2): level by level, all of them
+    /// at `2M`, those still undecided at `4M`, … up to `verify.max_slices`, least scatter first
+    /// at each level (one verifier call per set and level; the same verdicts as refining each
+    /// set in turn, without a set undecided at every level holding up one that certifies at
+    /// the next: the C's certification went from 2,831 slices to 1,355). The first pass never
+    /// refines, which bounds each call's cost; the offset margins never refine.
     pub refine_undecided: usize,
     /// Whether the certified plan's offset margins `d_t` and `d*` are computed (default true).
     pub margins: bool,

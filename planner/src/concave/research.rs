@@ -126,9 +126,11 @@ pub struct Trial {
     pub scatter: f64,
     /// What became of it.
     pub fate: Fate,
-    /// Whether it was verified a second time with refinement (`M` doubled up to
+    /// Whether it was verified again with refinement (`M` doubled, level by level, up to
     /// `verify.max_slices`).
     pub refined: bool,
+    /// Its refinement calls (one per level it was verified at).
+    pub refinement_calls: usize,
     /// Orientation slices its verdicts built (both graphs, every attempt): the work it cost.
     pub slices_built: usize,
 }
@@ -349,6 +351,7 @@ pub fn research(
                     scatter: s,
                     fate: Fate::NotInEquilibrium,
                     refined: false,
+                    refinement_calls: 0,
                     slices_built: 0,
                 });
             }
@@ -376,6 +379,7 @@ pub fn research(
             scatter,
             fate: Fate::NotTried,
             refined: false,
+            refinement_calls: 0,
             slices_built: 0,
         })
         .collect();
@@ -472,28 +476,38 @@ pub fn research(
             Err(_) => trial.fate = Fate::Undecided { slices: 0 },
         }
     }
-    // Second pass: the least-scatter undecided sets, refined.
+    // Second pass: the least-scatter undecided sets, refined level by level (all of them at
+    // 2M, then those still undecided at 4M, … up to `verify.max_slices`), least scatter first
+    // at each level: the first set certified at the coarsest level that certifies any is the
+    // plan. Each attempt is the one a refinement from M would make (the same grid and
+    // verdicts); level by level, a set undecided at every level does not hold up one that
+    // would certify at the next.
     if certified.is_none() {
-        for i in undecided.into_iter().take(params.refine_undecided) {
-            if verifications >= ctx.budget || slices_built >= ctx.slice_budget {
-                capped = true;
-                break;
-            }
-            let trial = &mut trials[i];
-            place(&mut positions, &trial.choice);
-            verifications += 1;
-            se2 += 1;
-            trial.refined = true;
-            let left = ctx.slice_budget - slices_built;
-            let max = ctx.verifier.params().max_slices;
-            let d = ctx
-                .verifier
-                .decide_budgeted(&positions, start, false, max, left);
-            if matches!(d, Err(VerifyError::SliceBudget)) {
-                (slices_built, capped) = (ctx.slice_budget, true);
-                break;
-            }
-            if let Ok(d) = d {
+        let mut live: Vec<usize> = undecided.into_iter().take(params.refine_undecided).collect();
+        let (first, max) = (ctx.verifier.params().slices, ctx.verifier.params().max_slices);
+        let mut m = 2 * first;
+        'levels: while m <= max && !live.is_empty() {
+            let mut still = Vec::new();
+            for &i in &live {
+                if verifications >= ctx.budget || slices_built >= ctx.slice_budget {
+                    capped = true;
+                    break 'levels;
+                }
+                let trial = &mut trials[i];
+                place(&mut positions, &trial.choice);
+                verifications += 1;
+                se2 += 1;
+                trial.refined = true;
+                trial.refinement_calls += 1;
+                let left = ctx.slice_budget - slices_built;
+                let d = match ctx.verifier.decide_at(&positions, start, m, left) {
+                    Err(VerifyError::SliceBudget) => {
+                        (slices_built, capped) = (ctx.slice_budget, true);
+                        break 'levels;
+                    }
+                    Err(_) => continue,
+                    Ok(d) => d,
+                };
                 slices_built += d.stats.slices_built;
                 trial.slices_built += d.stats.slices_built;
                 trial.fate = match d.decision {
@@ -502,12 +516,18 @@ pub fn research(
                     Decision::Collides => Fate::Collides,
                     Decision::Undecided => Fate::Undecided { slices: d.slices },
                 };
-                if d.decision == Decision::Caged {
-                    certified = Some(i);
-                    slices = d.slices;
-                    break;
+                match d.decision {
+                    Decision::Caged => {
+                        certified = Some(i);
+                        slices = d.slices;
+                        break 'levels;
+                    }
+                    Decision::Undecided => still.push(i),
+                    Decision::Escapes | Decision::Collides => {}
                 }
             }
+            live = still;
+            m *= 2;
         }
     }
     let chosen = certified.map(|i| (trials[i].scatter, trials[i].choice.clone()));

@@ -326,12 +326,17 @@ pub(crate) fn classify(
     fingers: &[Vec2],
     start: Pose,
     one_slice: bool,
+    first: Option<usize>,
     max_slices: usize,
     budget: usize,
 ) -> Result<Decided, VerifyError> {
     check_input(fingers, start)?;
     let rho = v.rho();
-    let mut m = if one_slice { 1 } else { v.params.slices };
+    let base = if one_slice { 1 } else { v.params.slices };
+    // The grid is the one of the unrefined attempt whatever `M` this call starts at, so an
+    // attempt at `M` gives the same verdict here as inside a refinement from `params.slices`.
+    let delta0 = delta_for(rho, base);
+    let mut m = if one_slice { 1 } else { first.unwrap_or(base) };
     let mut out = Decided {
         decision: Decision::Caged,
         slices: m,
@@ -345,7 +350,7 @@ pub(crate) fn classify(
         out.decision = Decision::Collides;
         return Ok(out);
     }
-    let setup = Setup::new(v, fingers, start, delta_for(rho, m))?;
+    let setup = Setup::new(v, fingers, start, delta0)?;
     loop {
         out.slices = m;
         let left = budget.saturating_sub(out.stats.slices_built);

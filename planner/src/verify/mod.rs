@@ -478,7 +478,21 @@ impl<'a> Verifier<'a> {
     ) -> Result<Decided, VerifyError> {
         let one_slice = translational || self.object.is_disc();
         let max = max_slices.min(self.params.max_slices);
-        graph::classify(self, fingers, start, one_slice, max, budget)
+        graph::classify(self, fingers, start, one_slice, None, max, budget)
+    }
+
+    /// One SE(2) attempt at exactly `slices` rotations (no refinement), building at most
+    /// `budget` slices: the verdict the refinement of [`Verifier::decide`] reaches at that `M`
+    /// (the same grid), so a caller can refine several sets level by level.
+    pub fn decide_at(
+        &mut self,
+        fingers: &[Vec2],
+        start: Pose,
+        slices: usize,
+        budget: usize,
+    ) -> Result<Decided, VerifyError> {
+        let one_slice = self.object.is_disc();
+        graph::classify(self, fingers, start, one_slice, Some(slices), slices, budget)
     }
 
     /// The translational verdict (see [`translational`]).
