@@ -514,6 +514,51 @@ fn decide_agrees_with_the_full_verifier() {
     assert!(checked >= 12, "{checked}");
 }
 
+/// An attempt at exactly `M` (`decide_at`, what the level-by-level refinement calls) gives the
+/// verdict a refinement from `verify.slices` reaches at that `M`: on the C's re-searched sets,
+/// undecided at 360, at 720 and 1440 alike; the C's certified set is one of them (caged at 720
+/// and not at 360), so both outcomes occur.
+#[test]
+fn an_attempt_at_m_decides_as_the_refinement_reaching_m() {
+    use caging_planner::concave::Fate;
+    use caging_planner::verify::{Decision, Verifier};
+    let shape = load_shape(&root().join("assets/shapes/dejavu_C.json")).unwrap();
+    let r = plan(&shape, &PlanParams::default()).unwrap();
+    let c = r.concave.as_ref().unwrap();
+    let object = TrueObject::new(&shape);
+    let mut v = Verifier::new(&object, 0.0, &VerifyParams::default()).unwrap();
+    let mut seen = Vec::new();
+    for (_, res) in &c.researches {
+        let undecided = res
+            .trials
+            .iter()
+            .filter(|t| matches!(t.fate, Fate::Undecided { .. } | Fate::Chosen { .. }))
+            .take(4);
+        for t in undecided {
+            let mut pos: Vec<Vec2> = res.fingers.iter().map(|f| f.started_at).collect();
+            for (j, &k) in res.movable.iter().enumerate() {
+                let p = res.fingers[k].pocket.unwrap();
+                pos[k] = c.candidates[p][t.choice[j]].position;
+            }
+            let first = v.decide_within(&pos, Pose::default(), false, 360).unwrap();
+            if first.decision != Decision::Undecided {
+                continue;
+            }
+            for m in [720, 1440] {
+                let refined = v.decide_within(&pos, Pose::default(), false, m).unwrap();
+                let at = v.decide_at(&pos, Pose::default(), m, usize::MAX).unwrap();
+                if refined.slices == m {
+                    assert_eq!(at.decision, refined.decision, "{:?} at M = {m}", t.choice);
+                    assert_eq!(at.slices, m);
+                    seen.push(at.decision);
+                }
+            }
+        }
+    }
+    assert!(seen.contains(&Decision::Caged), "{seen:?}");
+    assert!(seen.contains(&Decision::Undecided), "{seen:?}");
+}
+
 /// DejaVu C reports `d* = 0` (issue 10, open point 5), and that is right: its certified set
 /// holds the C only at contact. The plan is certified caged at `d = 0` (checked again here); the
 /// bisection finds no positive offset certified caged in SE(2), while the fingers pushed out by

@@ -483,8 +483,14 @@ pub fn research(
     // verdicts); level by level, a set undecided at every level does not hold up one that
     // would certify at the next.
     if certified.is_none() {
-        let mut live: Vec<usize> = undecided.into_iter().take(params.refine_undecided).collect();
-        let (first, max) = (ctx.verifier.params().slices, ctx.verifier.params().max_slices);
+        let mut live: Vec<usize> = undecided
+            .into_iter()
+            .take(params.refine_undecided)
+            .collect();
+        let (first, max) = (
+            ctx.verifier.params().slices,
+            ctx.verifier.params().max_slices,
+        );
         let mut m = 2 * first;
         'levels: while m <= max && !live.is_empty() {
             let mut still = Vec::new();

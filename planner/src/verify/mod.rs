@@ -492,7 +492,15 @@ impl<'a> Verifier<'a> {
         budget: usize,
     ) -> Result<Decided, VerifyError> {
         let one_slice = self.object.is_disc();
-        graph::classify(self, fingers, start, one_slice, Some(slices), slices, budget)
+        graph::classify(
+            self,
+            fingers,
+            start,
+            one_slice,
+            Some(slices),
+            slices,
+            budget,
+        )
     }
 
     /// The translational verdict (see [`translational`]).
