@@ -278,17 +278,17 @@ mod tests {
         );
     }
 
-    /// Points 100 m from the camera are about 0.17 m apart: joining them would need a closing
-    /// of dozens of cells over the whole raster; the footprint is refused, naming the spacing.
+    /// Points 200 m from the camera are about 0.34 m apart: joining them would need a closing
+    /// of 86 cells over the whole raster; the footprint is refused, naming the spacing.
     #[test]
     fn points_too_sparse_to_join_are_refused() {
-        let pts = [0.0, 0.17, 0.34, 0.51]
-            .map(|x| Some(Vec3::new(x, 0.0, 100.0)))
+        let pts = [0.0, 0.34, 0.68, 1.02]
+            .map(|x| Some(Vec3::new(x, 0.0, 200.0)))
             .to_vec();
         let f = DepthFrame::new(std::path::Path::new("far.pcd"), 2, 2, pts, None, None).unwrap();
         let plane = Plane {
             normal: [0.0, 0.0, -1.0],
-            offset: 101.0,
+            offset: 201.0,
         };
         let mask = Mask {
             width: 2,
@@ -305,13 +305,13 @@ mod tests {
         );
         let e = e.unwrap_err().to_string();
         assert!(
-            e.starts_with("far.pcd: no object: the target's points are 0.170 m apart"),
+            e.starts_with("far.pcd: no object: the target's points are 0.340 m apart"),
             "{e}"
         );
         assert!(e.contains("footprint.max_closing_cells"), "{e}");
         // Allowed a large enough closing, the same points give a footprint.
         let wide = FootprintParams {
-            max_closing_cells: 64,
+            max_closing_cells: 128,
             ..FootprintParams::default()
         };
         assert!(footprint(&f, &plane, &mask, 1.7e-3, "far", &wide).is_ok());

@@ -135,8 +135,9 @@ pub struct FootprintParams {
     pub simplify_cells: f64,
     /// Largest raster side, cells (default 4096: an 8 m object at 2 mm; bounds memory).
     pub max_cells: usize,
-    /// Largest closing radius, cells (default 32: 64 mm at 2 mm cells; a Kinect's pixels are
-    /// about 14 mm apart at its 8 m range, 5 cells). Points farther apart than that cannot be
+    /// Largest closing radius, cells (default 64: 128 mm at 2 mm cells; a Kinect's pixels are
+    /// about 14 mm apart at its 8 m range, 4 cells, and 140 mm on a surface seen at the
+    /// steepest `max_spacing_stretch`, 36 cells). Points farther apart than that cannot be
     /// joined into one footprint: an error naming their spacing, instead of a closing whose
     /// cost grows with the square of the radius over the whole raster.
     pub max_closing_cells: usize,
@@ -150,7 +151,7 @@ impl Default for FootprintParams {
             max_spacing_stretch: 10.0,
             simplify_cells: 1.0,
             max_cells: 4096,
-            max_closing_cells: 32,
+            max_closing_cells: 64,
         }
     }
 }
