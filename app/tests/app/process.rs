@@ -249,19 +249,7 @@ fn view_mesh_screenshot_renders_the_3d_view() {
     // A mesh with no volume: exit 2, one line naming the file, no PNG.
     let flat = dir.join("flat.obj");
     std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
-    let bad = dir.join("bad.png");
-    let out = run_process(
-        &[
-            "view",
-            flat.to_str().unwrap(),
-            "--screenshot",
-            bad.to_str().unwrap(),
-        ],
-        &gl,
-    );
-    assert_eq!(out.code, 2, "{}", out.stderr);
-    assert!(out.stderr.contains("flat.obj"), "{}", out.stderr);
-    assert!(!bad.exists());
+    assert_screenshot_refused(&dir, &flat, "flat.obj");
 }
 
 /// `caging view FRAME.pcd --screenshot` renders the viewer on a depth frame (the README's
@@ -297,17 +285,21 @@ fn view_depth_frame_screenshot_shows_the_frame() {
     let bytes = std::fs::read(frame).unwrap();
     let cut = dir.join("cut.pcd");
     std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    assert_screenshot_refused(&dir, &cut, "cut.pcd");
+}
+
+/// `caging view INPUT --screenshot` on a bad input: exit 2, the stderr names `name`, and no
+/// PNG is written.
+fn assert_screenshot_refused(dir: &TempDir, input: &std::path::Path, name: &str) {
     let bad = dir.join("bad.png");
-    let out = run_process(
-        &[
-            "view",
-            cut.to_str().unwrap(),
-            "--screenshot",
-            bad.to_str().unwrap(),
-        ],
-        &gl,
-    );
+    let args = [
+        "view",
+        input.to_str().unwrap(),
+        "--screenshot",
+        bad.to_str().unwrap(),
+    ];
+    let out = run_process(&args, &[("WGPU_BACKEND", "gl")]);
     assert_eq!(out.code, 2, "{}", out.stderr);
-    assert!(out.stderr.contains("cut.pcd"), "{}", out.stderr);
+    assert!(out.stderr.contains(name), "{}", out.stderr);
     assert!(!bad.exists());
 }

@@ -237,6 +237,19 @@ fn wait_for_plan(h: &mut Harness<'static, ViewerApp>) {
     h.run_steps(2);
 }
 
+/// The 3D analysis on show (a 3D target is open and planned).
+fn analysis<'h>(
+    h: &'h Harness<'static, ViewerApp>,
+) -> &'h caging_app::viewer::spatial::SpatialAnalysis {
+    h.state()
+        .space
+        .as_ref()
+        .expect("a 3D target")
+        .analysis
+        .as_ref()
+        .expect("a 3D plan")
+}
+
 /// Selecting a 3D asset in the shape list plans it on the worker thread; the margin shown is
 /// `plan_spatial`'s; first/next/last step the GA's generations (the label, the best margin and
 /// the fingers drawn follow, the last is the plan); a face of the finger hull selected in the
@@ -275,16 +288,7 @@ fn a_3d_asset_is_planned_stepped_and_its_faces_selected_in_the_viewer() {
     // The search stage: the GA's generations, from the last (the plan's) back to the first.
     h.get_by_label("search").click();
     h.run_steps(2);
-    let gens = h
-        .state()
-        .space
-        .as_ref()
-        .unwrap()
-        .analysis
-        .as_ref()
-        .unwrap()
-        .generations
-        .clone();
+    let gens = analysis(&h).generations.clone();
     let last = gens.len() - 1;
     let check = |h: &mut Harness<'static, ViewerApp>, g: usize| {
         let space = h.state().space.as_ref().unwrap();
@@ -383,16 +387,7 @@ fn a_3d_plan_runs_in_the_background_and_esc_cancels_it() {
         .queue(Command::Open(ShapeSource::Solid("box".into())));
     h.run_steps(1);
     wait_for_plan(&mut h);
-    let before = h
-        .state()
-        .space
-        .as_ref()
-        .unwrap()
-        .analysis
-        .as_ref()
-        .unwrap()
-        .plan
-        .clone();
+    let before = analysis(&h).plan.clone();
     // A GA that never stops by itself: only Esc can end it.
     let params = &mut h.state_mut().settings.params3d;
     params.ga.generations = 1_000_000_000;
@@ -425,19 +420,7 @@ fn a_3d_plan_exports_its_json_and_recording() {
         .queue(Command::Open(ShapeSource::Solid("box".into())));
     h.run_steps(1);
     wait_for_plan(&mut h);
-    let margin = h
-        .state()
-        .space
-        .as_ref()
-        .unwrap()
-        .analysis
-        .as_ref()
-        .unwrap()
-        .plan
-        .result
-        .as_ref()
-        .unwrap()
-        .margin;
+    let margin = analysis(&h).plan.result.as_ref().unwrap().margin;
     let (json, rrd) = (dir.join("box.plan3d.json"), dir.join("box.rrd"));
     h.state_mut().queue(Command::Export(
         caging_app::viewer::export::ExportKind::PlanJson,

@@ -507,6 +507,7 @@ pub fn research(
                 trial.refinement_calls += 1;
                 let left = ctx.slice_budget - slices_built;
                 let d = match ctx.verifier.decide_at(&positions, start, m, left) {
+                    // The verifier stopped with exactly the slices it had left built.
                     Err(VerifyError::SliceBudget) => {
                         (slices_built, capped) = (ctx.slice_budget, true);
                         break 'levels;

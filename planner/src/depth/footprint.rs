@@ -253,25 +253,35 @@ fn trace(
 mod tests {
     use super::*;
 
-    /// Points a million kilometres apart ask for a raster beyond `max_cells`: an error, not
-    /// an overflow.
-    #[test]
-    fn a_huge_footprint_is_refused() {
-        let pts = [0.0, 1e9, 2e9, 3e9]
-            .map(|x| Some(Vec3::new(x, 0.0, 1.0)))
-            .to_vec();
+    /// Footprint of a 2×2 frame `far.pcd` whose four points lie at `xs` on the x axis at depth
+    /// `z`, all of them the target, on the plane `z = z + 1` seen from above.
+    fn four_points(
+        xs: [f64; 4],
+        z: f64,
+        pixel_angle: f64,
+        params: &FootprintParams,
+    ) -> Result<Footprint, InputError> {
+        let pts = xs.map(|x| Some(Vec3::new(x, 0.0, z))).to_vec();
         let f = DepthFrame::new(std::path::Path::new("far.pcd"), 2, 2, pts, None, None).unwrap();
         let plane = Plane {
             normal: [0.0, 0.0, -1.0],
-            offset: 2.0,
+            offset: z + 1.0,
         };
         let mask = Mask {
             width: 2,
             height: 2,
             pixels: vec![true; 4],
         };
-        let e = footprint(&f, &plane, &mask, 1e-3, "far", &FootprintParams::default());
-        let e = e.unwrap_err().to_string();
+        footprint(&f, &plane, &mask, pixel_angle, "far", params)
+    }
+
+    /// Points a million kilometres apart ask for a raster beyond `max_cells`: an error, not
+    /// an overflow.
+    #[test]
+    fn a_huge_footprint_is_refused() {
+        let d = FootprintParams::default();
+        let e = four_points([0.0, 1e9, 2e9, 3e9], 1.0, 1e-3, &d).unwrap_err();
+        let e = e.to_string();
         assert!(
             e.starts_with("far.pcd: no object: the footprint exceeds 4096 cells"),
             "{e}"
@@ -282,28 +292,9 @@ mod tests {
     /// of 86 cells over the whole raster; the footprint is refused, naming the spacing.
     #[test]
     fn points_too_sparse_to_join_are_refused() {
-        let pts = [0.0, 0.34, 0.68, 1.02]
-            .map(|x| Some(Vec3::new(x, 0.0, 200.0)))
-            .to_vec();
-        let f = DepthFrame::new(std::path::Path::new("far.pcd"), 2, 2, pts, None, None).unwrap();
-        let plane = Plane {
-            normal: [0.0, 0.0, -1.0],
-            offset: 201.0,
-        };
-        let mask = Mask {
-            width: 2,
-            height: 2,
-            pixels: vec![true; 4],
-        };
-        let e = footprint(
-            &f,
-            &plane,
-            &mask,
-            1.7e-3,
-            "far",
-            &FootprintParams::default(),
-        );
-        let e = e.unwrap_err().to_string();
+        let xs = [0.0, 0.34, 0.68, 1.02];
+        let d = FootprintParams::default();
+        let e = four_points(xs, 200.0, 1.7e-3, &d).unwrap_err().to_string();
         assert!(
             e.starts_with("far.pcd: no object: the target's points are 0.340 m apart"),
             "{e}"
@@ -312,9 +303,9 @@ mod tests {
         // Allowed a large enough closing, the same points give a footprint.
         let wide = FootprintParams {
             max_closing_cells: 128,
-            ..FootprintParams::default()
+            ..d
         };
-        assert!(footprint(&f, &plane, &mask, 1.7e-3, "far", &wide).is_ok());
+        assert!(four_points(xs, 200.0, 1.7e-3, &wide).is_ok());
     }
 
     /// An overhead camera 1 m above the floor (`n = (0, 0, −1)`): the table frame is the

@@ -135,9 +135,10 @@ pub struct FootprintParams {
     pub simplify_cells: f64,
     /// Largest raster side, cells (default 4096: an 8 m object at 2 mm; bounds memory).
     pub max_cells: usize,
-    /// Largest closing radius, cells (default 64: 128 mm at 2 mm cells; a Kinect's pixels are
-    /// about 14 mm apart at its 8 m range, 4 cells, and 140 mm on a surface seen at the
-    /// steepest `max_spacing_stretch`, 36 cells). Points farther apart than that cannot be
+    /// Largest closing radius, cells (default 64: 128 mm at 2 mm cells; a Kinect's pixels,
+    /// 1.9 mm apart per metre of depth, are 15 mm apart at its 8 m range, a closing of 5 cells
+    /// with `extra_closing_cells`, and 152 mm on a surface seen at the steepest
+    /// `max_spacing_stretch`, 39 cells). Points farther apart than that cannot be
     /// joined into one footprint: an error naming their spacing, instead of a closing whose
     /// cost grows with the square of the radius over the whole raster.
     pub max_closing_cells: usize,

@@ -438,10 +438,8 @@ impl Logger {
             Stage::Plan,
             TextLogLevel::INFO,
             format!(
-                "plan: {n} fingers, margin b = {} {}, scatter {:.6}",
-                fmt_opt(Some(margin).filter(|m| m.is_finite())),
-                self.units,
-                g.evaluation.scatter
+                "plan: {n} fingers, margin b = {margin:.6} {}, scatter {:.6}",
+                self.units, g.evaluation.scatter
             ),
         );
     }

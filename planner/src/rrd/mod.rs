@@ -258,14 +258,11 @@ impl Recorder for RrdRecorder {
     }
     fn outcome(&mut self, report: &PlanReport) {
         let summary = crate::report::summary_markdown(report);
-        match report.geometry() {
-            // The plan's margin, not the drawn set's: for a concave target the fingers moved
-            // into pockets, and `b` is the hull plan's (`b_hull`), as the summary says.
-            Some(g) => {
-                let margin = report.plan().map_or(f64::NAN, |p| p.margin);
-                self.logger.plan(&g, margin, &summary)
-            }
-            None => self.logger.no_cage(&summary),
+        // The plan's margin, not the drawn set's: for a concave target the fingers moved into
+        // pockets, and `b` is the hull plan's (`b_hull`), as the summary says.
+        match (report.plan(), report.geometry()) {
+            (Some(p), Some(g)) => self.logger.plan(&g, p.margin, &summary),
+            _ => self.logger.no_cage(&summary),
         }
         if let Some(c) = &report.concave {
             self.logger.concave(report, c);
