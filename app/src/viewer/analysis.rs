@@ -23,6 +23,18 @@ pub struct GenerationCollector {
     pub cancel: CancelFlag,
 }
 
+impl GenerationCollector {
+    /// A collector reporting its count to `on_generation` and stopping the searches when
+    /// `cancel` is set.
+    pub fn new(on_generation: Option<Box<dyn Fn(usize) + Send>>, cancel: CancelFlag) -> Self {
+        Self {
+            generations: Vec::new(),
+            on_generation,
+            cancel,
+        }
+    }
+}
+
 impl caging_planner::search::SearchObserver for GenerationCollector {
     fn generation(&mut self, report: &GenerationReport) {
         self.generations.push(report.clone());
@@ -73,11 +85,7 @@ pub fn analyse_cancellable(
     on_generation: Option<Box<dyn Fn(usize) + Send>>,
     cancel: CancelFlag,
 ) -> Result<Analysis, String> {
-    let mut rec = GenerationCollector {
-        generations: Vec::new(),
-        on_generation,
-        cancel,
-    };
+    let mut rec = GenerationCollector::new(on_generation, cancel);
     let report = plan_with_recorder(shape, params, &mut rec).map_err(|e| e.to_string())?;
     let candidates = candidate_table(&report);
     let walk = BoundaryWalk::new(&report.convexified.hull);

@@ -52,11 +52,7 @@ pub fn analyse_spatial(
     on_generation: Option<Box<dyn Fn(usize) + Send>>,
     cancel: CancelFlag,
 ) -> Result<SpatialAnalysis, String> {
-    let mut rec = GenerationCollector {
-        generations: Vec::new(),
-        on_generation,
-        cancel,
-    };
+    let mut rec = GenerationCollector::new(on_generation, cancel);
     let (plan, problem) =
         plan_spatial_with_problem(solid, params, &mut rec).map_err(|e| e.to_string())?;
     let scene = Scene3d::from_plan(solid, &plan);

@@ -397,6 +397,30 @@ enum Searched {
     },
 }
 
+/// The graph of `side` at `M = m` slices: the obstacles of the object offset by the finger
+/// radius shrunk (upper side) or grown (lower side) by the rotation allowance `delta` and the
+/// snapping margin, with the offsets' arc and simplification tolerances.
+fn side_graph(
+    v: &mut Verifier<'_>,
+    setup: &Setup,
+    side: Side,
+    m: usize,
+    theta: f64,
+    delta: f64,
+) -> Graph {
+    let rho = v.rho();
+    let (tol, sigma) = (
+        v.params.arc_tolerance * rho,
+        v.params.simplify_tolerance * rho,
+    );
+    let offset = match side {
+        Side::Upper => v.radius - delta - setup.eps,
+        Side::Lower => v.radius + delta + setup.eps,
+    };
+    let q = v.offsets.get(v.object, offset, side, tol, sigma);
+    Graph::new(side, m, theta, q, setup.rel.clone())
+}
+
 /// The searches of one attempt at `M` slices, shared by [`attempt`] and [`classify_attempt`]:
 /// the upper graph, then (if it reached outside) the lower one, with their statistics (the
 /// caller adds the lower graph's slices once it is done with it: a path builds more). The two
@@ -411,16 +435,8 @@ fn searches(
     stats: &mut SearchStats,
 ) -> Result<Searched, VerifyError> {
     stats.attempts += 1;
-    let rho = v.rho();
-    let delta = delta_for(rho, m);
-    let tol = v.params.arc_tolerance * rho;
-    let sigma = v.params.simplify_tolerance * rho;
-    let r = v.radius;
-    let q_up = v
-        .offsets
-        .get(v.object, r - delta - setup.eps, Side::Upper, tol, sigma);
-    let mut up =
-        Graph::new(Side::Upper, m, start.theta, q_up, setup.rel.clone()).with_allowance(budget);
+    let delta = delta_for(v.rho(), m);
+    let mut up = side_graph(v, setup, Side::Upper, m, start.theta, delta).with_allowance(budget);
     let upper = up.search(setup.start, &setup.grid, cancel)?;
     stats.slices_built += up.built;
     let upper_cells = match upper {
@@ -432,10 +448,7 @@ fn searches(
         Outcome::NoStart => 0,
     };
     stats.upper_cells += upper_cells;
-    let q_lo = v
-        .offsets
-        .get(v.object, r + delta + setup.eps, Side::Lower, tol, sigma);
-    let mut low = Graph::new(Side::Lower, m, start.theta, q_lo, setup.rel.clone())
+    let mut low = side_graph(v, setup, Side::Lower, m, start.theta, delta)
         .with_allowance(budget.saturating_sub(up.built));
     let (lower, nudged) = lower_search(v, &mut low, setup, start, delta, cancel)?;
     match &lower {
@@ -543,14 +556,11 @@ pub(crate) fn certify(
         return Ok(false);
     }
     let setup = Setup::new(v, fingers, start, delta)?;
-    let tol = v.params.arc_tolerance * rho;
-    let sigma = v.params.simplify_tolerance * rho;
-    let (side, s) = match claim {
-        Claim::Caged => (Side::Upper, v.radius - delta - setup.eps),
-        Claim::Escapes => (Side::Lower, v.radius + delta + setup.eps),
+    let side = match claim {
+        Claim::Caged => Side::Upper,
+        Claim::Escapes => Side::Lower,
     };
-    let q = v.offsets.get(v.object, s, side, tol, sigma);
-    let mut g = Graph::new(side, m, start.theta, q, setup.rel.clone());
+    let mut g = side_graph(v, &setup, side, m, start.theta, delta);
     let outcome = match claim {
         Claim::Caged => g.search(setup.start, &setup.grid, None)?,
         Claim::Escapes => lower_search(v, &mut g, &setup, start, delta, None)?.0,
