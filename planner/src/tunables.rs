@@ -171,20 +171,23 @@ impl Choice for SolverKind {
 
 impl Choice for SpatialSolver {
     fn options(&self) -> &'static [&'static str] {
-        &["auto", "exhaustive", "ga"]
+        const NAMES: [&str; 3] = [
+            SpatialSolver::ALL[0].name(),
+            SpatialSolver::ALL[1].name(),
+            SpatialSolver::ALL[2].name(),
+        ];
+        &NAMES
     }
     fn selected(&self) -> usize {
-        self.options()
+        SpatialSolver::ALL
             .iter()
-            .position(|o| *o == self.name())
+            .position(|s| s == self)
             .unwrap_or(0)
     }
     fn select(&mut self, index: usize) {
-        *self = match index {
-            1 => SpatialSolver::Exhaustive,
-            2 => SpatialSolver::Ga,
-            _ => SpatialSolver::Auto,
-        };
+        if let Some(&s) = SpatialSolver::ALL.get(index) {
+            *self = s;
+        }
     }
 }
 

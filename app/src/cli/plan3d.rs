@@ -212,14 +212,11 @@ pub fn params_from_flags(f: &super::common::PlanFlags) -> Result<SpatialParams, 
 }
 
 fn parse_solver(s: &str) -> Result<SpatialSolver, CliError> {
-    match s {
-        "exhaustive" => Ok(SpatialSolver::Exhaustive),
-        "ga" => Ok(SpatialSolver::Ga),
-        "auto" => Ok(SpatialSolver::Auto),
-        other => Err(CliError::input(format!(
-            "--solver {other}: expected exhaustive, ga or auto in 3D"
-        ))),
-    }
+    SpatialSolver::parse(s).ok_or_else(|| {
+        CliError::input(format!(
+            "--solver {s}: expected exhaustive, ga or auto in 3D"
+        ))
+    })
 }
 
 fn check_tau_rule(t: &str) -> Result<(), CliError> {

@@ -67,8 +67,16 @@ pub fn binomial(n: usize, k: usize) -> u64 {
 }
 
 impl SpatialSolver {
+    /// Every solver, in the order the viewer lists them.
+    pub const ALL: [Self; 3] = [Self::Auto, Self::Exhaustive, Self::Ga];
+
+    /// The solver named `name` ([`Self::name`]).
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// The name used in parameters and JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Self::Exhaustive => "exhaustive",
             Self::Ga => "ga",
